@@ -1,0 +1,81 @@
+#pragma once
+// Monitors observe a population after every step. They never change the simulation.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "neuroshard/core/population.hpp"
+#include "neuroshard/core/step_context.hpp"
+
+namespace neuroshard {
+
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  virtual void record(const StepContext& ctx) = 0;
+};
+
+// Spike count per neuron since the last restart() (a counting window).
+class SpikeCountMonitor final : public Monitor {
+ public:
+  explicit SpikeCountMonitor(const PopulationBase& population) : population_(population), counts_(population.size()) {}
+  void record(const StepContext&) override {
+    for (Index i : population_.spikes()) ++counts_[i];
+  }
+  void restart() { std::fill(counts_.begin(), counts_.end(), 0u); }
+  std::span<const std::uint32_t> counts() const { return counts_; }
+  std::uint64_t total() const {
+    std::uint64_t sum = 0;
+    for (auto c : counts_) sum += c;
+    return sum;
+  }
+
+ private:
+  const PopulationBase& population_;
+  std::vector<std::uint32_t> counts_;
+};
+
+struct SpikeEvent {
+  Step step;
+  Index neuron;
+  friend bool operator==(const SpikeEvent&, const SpikeEvent&) = default;
+};
+
+// Every spike of a population, in step order (neurons in firing order within a step).
+class SpikeRasterMonitor final : public Monitor {
+ public:
+  explicit SpikeRasterMonitor(const PopulationBase& population) : population_(population) {}
+  void record(const StepContext& ctx) override {
+    for (Index i : population_.spikes()) events_.push_back({ctx.step, i});
+  }
+  const std::vector<SpikeEvent>& events() const { return events_; }
+  void clear() { events_.clear(); }
+
+ private:
+  const PopulationBase& population_;
+  std::vector<SpikeEvent> events_;
+};
+
+// The value of one variable of chosen neurons at the end of every step: row-major
+// (steps x neurons).
+class StateTraceMonitor final : public Monitor {
+ public:
+  StateTraceMonitor(const PopulationBase& population, std::string_view variable, std::vector<Index> neurons);
+  void record(const StepContext&) override {
+    for (Index i : neurons_) samples_.push_back(population_.read(variable_, i));
+  }
+  std::size_t steps_recorded() const { return neurons_.empty() ? 0 : samples_.size() / neurons_.size(); }
+  // Value of the n-th recorded neuron after the s-th recorded step.
+  double at(std::size_t step, std::size_t n) const { return samples_[step * neurons_.size() + n]; }
+  const std::vector<Index>& neurons() const { return neurons_; }
+
+ private:
+  const PopulationBase& population_;
+  std::size_t variable_;
+  std::vector<Index> neurons_;
+  std::vector<double> samples_;
+};
+
+}  // namespace neuroshard

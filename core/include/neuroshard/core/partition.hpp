@@ -1,0 +1,111 @@
+#pragma once
+// A partition is an isolated sub-network: its populations, projections, spike queues, random
+// stream and monitors. It advances on its own, so partitions can run on any thread (or process)
+// and give the same spikes. An ensemble expert is one partition.
+#include <concepts>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neuroshard/core/monitor.hpp"
+#include "neuroshard/core/population.hpp"
+#include "neuroshard/core/projection.hpp"
+#include "neuroshard/core/random.hpp"
+#include "neuroshard/core/time.hpp"
+
+namespace neuroshard {
+
+struct PartitionConfig {
+  double dt_ms = 0.1;
+  std::uint64_t seed = 0;
+  std::uint64_t key = 0;          // identifies the partition in the seed (for example an expert index)
+  double max_delay_ms = 25.0;     // length of the spike queues: the longest delay a projection may have
+};
+
+// What a connectivity description (models/connectivity.hpp) needs to build its projection.
+struct ProjectionSite {
+  PopulationBase& source;
+  PopulationBase& target;
+  std::string_view port;
+  const TimeGrid& time;
+  RandomStream& rng;
+};
+
+template <class Spec, class... Rule>
+concept ConnectivitySpec = requires(const Spec& spec, const ProjectionSite& site, Rule&&... rule) {
+  { spec.build(site, std::forward<Rule>(rule)...) };
+};
+
+class Partition {
+ public:
+  explicit Partition(const PartitionConfig& config = {});
+  Partition(const Partition&) = delete;
+  Partition& operator=(const Partition&) = delete;
+
+  const PartitionConfig& config() const { return config_; }
+  const TimeGrid& time() const { return time_; }
+  Step now() const { return now_; }
+  RandomStream& rng() { return rng_; }
+  Step max_delay_steps() const { return max_delay_steps_; }
+
+  template <NeuronModel M>
+  Population<M>& add_population(std::string name, std::size_t size, const typename M::Parameters& parameters = {}) {
+    auto population = std::make_unique<Population<M>>(std::move(name), size, parameters, time_.dt_ms());
+    auto& ref = *population;
+    adopt(std::move(population));
+    return ref;
+  }
+
+  // Connects source to target's input `port` as described by `spec` (Dense, Sparse, OneToOne,
+  // AllToAllButSelf, ...), optionally with a plasticity rule.
+  template <class Spec, class... Rule>
+    requires ConnectivitySpec<Spec, Rule...>
+  auto& connect(PopulationBase& source, PopulationBase& target, std::string_view port, const Spec& spec, Rule&&... rule) {
+    ProjectionSite site{source, target, port, time_, rng_};
+    auto projection = spec.build(site, std::forward<Rule>(rule)...);
+    auto& ref = *projection;
+    adopt(std::move(projection));
+    return ref;
+  }
+
+  SpikeCountMonitor& monitor_spike_counts(const PopulationBase& population);
+  SpikeRasterMonitor& monitor_spikes(const PopulationBase& population);
+  StateTraceMonitor& monitor_state(const PopulationBase& population, std::string_view variable,
+                                   std::vector<Index> neurons);
+
+  void set_learning(bool on) { learning_ = on; }
+  bool learning() const { return learning_; }
+
+  void step();
+  void run_steps(Step steps);
+  void run(double duration_ms) { run_steps(time_.steps(duration_ms)); }
+
+  PopulationBase& population(std::string_view name) const;
+  const std::vector<std::unique_ptr<PopulationBase>>& populations() const { return populations_; }
+  const std::vector<std::unique_ptr<ProjectionBase>>& projections() const { return projections_; }
+  std::uint64_t synaptic_events() const;
+
+ private:
+  void adopt(std::unique_ptr<PopulationBase> population);
+  void adopt(std::unique_ptr<ProjectionBase> projection);
+  template <class T>
+  T& adopt_monitor(std::unique_ptr<T> monitor) {
+    auto& ref = *monitor;
+    monitors_.push_back(std::move(monitor));
+    return ref;
+  }
+  bool owns(const PopulationBase& population) const;
+
+  PartitionConfig config_;
+  TimeGrid time_;
+  Step max_delay_steps_;
+  RandomStream rng_;
+  Step now_ = 0;
+  bool learning_ = false;
+  std::vector<std::unique_ptr<PopulationBase>> populations_;
+  std::vector<std::unique_ptr<ProjectionBase>> projections_;
+  std::vector<std::unique_ptr<Monitor>> monitors_;
+};
+
+}  // namespace neuroshard

@@ -1,0 +1,39 @@
+#pragma once
+// The spike queue of a population: a ring holding, for each of the last `depth` steps, the ids of
+// the neurons that fired (Auryn's SpikeDelay). A projection with delay d reads slot t - d, so
+// one queue serves every outgoing projection and every per-synapse delay.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "neuroshard/core/time.hpp"
+
+namespace neuroshard {
+
+using Index = std::uint32_t;
+
+class SpikeHistory {
+ public:
+  void set_depth(std::size_t depth) {
+    if (depth > slots_.size()) slots_.resize(depth);
+  }
+  std::size_t depth() const { return slots_.size(); }
+
+  // Stores the spikes of step t (every step must be stored, empty or not, to overwrite old slots).
+  void store(Step t, std::span<const Index> spikes) {
+    auto& slot = slots_[slot_of(t)];
+    slot.assign(spikes.begin(), spikes.end());  // capacity is kept: no allocation once warmed up
+  }
+  // The spikes emitted at step t; valid for the last depth() stored steps.
+  std::span<const Index> at(Step t) const { return slots_[slot_of(t)]; }
+
+  void clear() {
+    for (auto& slot : slots_) slot.clear();
+  }
+
+ private:
+  std::size_t slot_of(Step t) const { return static_cast<std::size_t>(t % static_cast<Step>(slots_.size())); }
+  std::vector<std::vector<Index>> slots_{1};
+};
+
+}  // namespace neuroshard

@@ -1,0 +1,78 @@
+#include "neuroshard/core/partition.hpp"
+
+#include <algorithm>
+
+namespace neuroshard {
+
+Partition::Partition(const PartitionConfig& config)
+    : config_(config),
+      time_(config.dt_ms),
+      max_delay_steps_(time_.steps(config.max_delay_ms, "max_delay_ms")),
+      rng_(config.seed, {config.key}) {}
+
+bool Partition::owns(const PopulationBase& population) const {
+  return std::any_of(populations_.begin(), populations_.end(), [&](auto& p) { return p.get() == &population; });
+}
+
+void Partition::adopt(std::unique_ptr<PopulationBase> population) {
+  for (auto& p : populations_)
+    if (p->name() == population->name()) fail_parameter("population name '{}' is used twice", population->name());
+  population->require_history(static_cast<std::size_t>(max_delay_steps_) + 1);
+  populations_.push_back(std::move(population));
+}
+
+void Partition::adopt(std::unique_ptr<ProjectionBase> projection) {
+  if (!owns(projection->source()) || !owns(projection->target()))
+    fail_parameter("projection {} -> {}: both populations must belong to this partition", projection->source().name(),
+                   projection->target().name());
+  if (projection->max_delay_steps() > max_delay_steps_)
+    fail_parameter("projection {} -> {}: delay of {} ms exceeds the spike queue length max_delay_ms = {} ms",
+                   projection->source().name(), projection->target().name(),
+                   time_.ms(projection->max_delay_steps()), config_.max_delay_ms);
+  projections_.push_back(std::move(projection));
+}
+
+SpikeCountMonitor& Partition::monitor_spike_counts(const PopulationBase& population) {
+  return adopt_monitor(std::make_unique<SpikeCountMonitor>(population));
+}
+SpikeRasterMonitor& Partition::monitor_spikes(const PopulationBase& population) {
+  return adopt_monitor(std::make_unique<SpikeRasterMonitor>(population));
+}
+StateTraceMonitor& Partition::monitor_state(const PopulationBase& population, std::string_view variable,
+                                            std::vector<Index> neurons) {
+  return adopt_monitor(std::make_unique<StateTraceMonitor>(population, variable, std::move(neurons)));
+}
+
+// One step in the reference order: integrate, threshold, pre-synaptic delivery (including
+// zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
+void Partition::step() {
+  const StepContext ctx{now_, time_.dt_ms(), learning_, &rng_};
+  for (auto& p : populations_) p->integrate(ctx);
+  for (auto& p : populations_) {
+    p->threshold(ctx);
+    p->store_spikes(now_);
+  }
+  for (auto& j : projections_) j->deliver_pre(ctx);
+  for (auto& j : projections_) j->deliver_post(ctx);
+  for (auto& p : populations_) p->reset(ctx);
+  for (auto& m : monitors_) m->record(ctx);
+  ++now_;
+}
+
+void Partition::run_steps(Step steps) {
+  for (Step s = 0; s < steps; ++s) step();
+}
+
+PopulationBase& Partition::population(std::string_view name) const {
+  for (auto& p : populations_)
+    if (p->name() == name) return *p;
+  fail_parameter("partition has no population named '{}'", name);
+}
+
+std::uint64_t Partition::synaptic_events() const {
+  std::uint64_t total = 0;
+  for (auto& j : projections_) total += j->events();
+  return total;
+}
+
+}  // namespace neuroshard

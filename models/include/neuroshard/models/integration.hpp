@@ -1,0 +1,31 @@
+#pragma once
+// How a linear decay dx/dt = -x / tau is advanced by one step.
+#include <cmath>
+#include <string_view>
+
+#include "neuroshard/core/error.hpp"
+
+namespace neuroshard::models {
+
+enum class Integration {
+  Euler,        // x *= 1 - dt / tau: forward Euler, what the reference implementation uses
+  Exponential,  // x *= exp(-dt / tau): exact for the decay
+};
+
+// Per-step factor of a decay with time constant tau_ms; validates tau (named `what`).
+inline double decay_factor(Integration method, double tau_ms, double dt_ms, std::string_view what) {
+  require_positive(what, tau_ms);
+  if (method == Integration::Exponential) return std::exp(-dt_ms / tau_ms);
+  if (dt_ms > tau_ms)
+    fail_parameter("{} = {} ms is shorter than dt = {} ms: forward Euler would be unstable "
+                   "(use Integration::Exponential or a smaller dt)", what, tau_ms, dt_ms);
+  return 1.0 - dt_ms / tau_ms;
+}
+
+// Whole steps of a duration, validated and named.
+inline std::int32_t duration_steps(double duration_ms, double dt_ms, std::string_view what) {
+  require_non_negative(what, duration_ms);
+  return static_cast<std::int32_t>(std::llround(duration_ms / dt_ms));
+}
+
+}  // namespace neuroshard::models

@@ -1,0 +1,80 @@
+#pragma once
+// Plain conductance-based LIF (the reference's inhibitory population): fixed threshold,
+// reset, refractory period that freezes v.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/models/conductance_membrane.hpp"
+#include "neuroshard/models/integration.hpp"
+
+namespace neuroshard::models {
+
+struct LifCond {
+  static constexpr std::string_view name = "lif_cond";
+  static constexpr std::array<std::string_view, 2> ports{"ge", "gi"};
+  static constexpr std::array<std::string_view, 3> variables{"v", "ge", "gi"};
+
+  struct Parameters {
+    double e_rest_mv = -60, v_reset_mv = -45, v_thresh_mv = -40;
+    double e_exc_mv = 0, e_inh_mv = -85;
+    double tau_m_ms = 10, tau_ge_ms = 1.0, tau_gi_ms = 0.5;
+    double refractory_ms = 2, v_init_mv = -100;
+    Integration conductances = Integration::Euler;
+  };
+
+  struct Constants {
+    ConductanceMembraneConstants membrane;
+    float v_reset, v_thresh;
+    std::int32_t refractory_steps;
+  };
+
+  struct State {
+    std::vector<float> v, ge, gi;
+    std::vector<std::int32_t> refractory_left;
+  };
+
+  static Constants derive(const Parameters& p, double dt) {
+    require_positive("tau_m_ms", p.tau_m_ms);
+    return {{static_cast<float>(dt / p.tau_m_ms), float(p.e_rest_mv), float(p.e_exc_mv), float(p.e_inh_mv),
+             float(decay_factor(p.conductances, p.tau_ge_ms, dt, "tau_ge_ms")),
+             float(decay_factor(p.conductances, p.tau_gi_ms, dt, "tau_gi_ms"))},
+            float(p.v_reset_mv),
+            float(p.v_thresh_mv),
+            duration_steps(p.refractory_ms, dt, "refractory_ms")};
+  }
+
+  static State initial_state(const Parameters& p, std::size_t n) {
+    return {std::vector<float>(n, float(p.v_init_mv)), std::vector<float>(n, 0.f), std::vector<float>(n, 0.f),
+            std::vector<std::int32_t>(n, 0)};
+  }
+
+  static void integrate(State& s, const Constants& c, const StepContext&) {
+    integrate_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(),
+                                   s.refractory_left.data());
+  }
+
+  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
+    for (std::size_t i = 0; i < s.v.size(); ++i)
+      if (s.v[i] > c.v_thresh && s.refractory_left[i] == 0) spikes.push_back(static_cast<Index>(i));
+  }
+
+  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
+    for (Index i : spiked) {
+      s.v[i] = c.v_reset;
+      s.refractory_left[i] = c.refractory_steps;
+    }
+  }
+
+  static float* port(State& s, std::size_t port) { return port == 0 ? s.ge.data() : s.gi.data(); }
+  static double read(const State& s, std::size_t variable, Index i) {
+    return variable == 0 ? s.v[i] : variable == 1 ? s.ge[i] : s.gi[i];
+  }
+};
+
+static_assert(NeuronModel<LifCond>);
+
+}  // namespace neuroshard::models

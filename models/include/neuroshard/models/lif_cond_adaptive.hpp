@@ -1,0 +1,134 @@
+#pragma once
+// Conductance-based LIF with the reference's excitatory extras: an adaptive threshold theta
+// (v > v_thresh + theta - theta_offset), a timer that must exceed timer_threshold since the last
+// spike, and a refractory period that freezes v. Theta grows by theta_plus per spike and decays
+// with tau_theta while learning; it is frozen otherwise.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/models/conductance_membrane.hpp"
+#include "neuroshard/models/integration.hpp"
+
+namespace neuroshard::models {
+
+struct LifCondAdaptive {
+  static constexpr std::string_view name = "lif_cond_adaptive";
+  static constexpr std::array<std::string_view, 2> ports{"ge", "gi"};
+  static constexpr std::array<std::string_view, 5> variables{"v", "ge", "gi", "theta", "timer"};
+
+  struct Parameters {
+    double e_rest_mv = -65, v_reset_mv = -65, v_thresh_mv = -52, theta_offset_mv = 20;
+    double e_exc_mv = 0, e_inh_mv = -100;
+    double tau_m_ms = 100, tau_ge_ms = 1.0, tau_gi_ms = 0.5;
+    double refractory_ms = 5, v_init_mv = -105;
+    double theta_init_mv = 20, theta_plus_mv = 0.05, tau_theta_ms = 1e7;
+    double timer_rate = 0.1, timer_threshold_ms = 5;  // timer grows timer_rate ms per ms
+    Integration conductances = Integration::Euler;
+  };
+
+  struct Constants {
+    ConductanceMembraneConstants membrane;
+    float v_reset, threshold_base;  // v_thresh - theta_offset
+    std::int32_t refractory_steps, timer_steps;  // spiking needs steps since last spike > timer_steps
+    double theta_decay;                          // per-step factor while learning
+    double theta_plus;
+  };
+
+  // Theta is stored as theta_scaled * theta_gain: the per-step decay of every neuron is one scalar
+  // multiplication (exactly the Euler factor), which float state could not resolve per neuron.
+  struct State {
+    std::vector<float> v, ge, gi, theta_scaled;
+    std::vector<std::int32_t> refractory_left, since_spike;
+    double theta_gain = 1.0;
+
+    double theta(Index i) const { return theta_scaled[i] * theta_gain; }
+    void set_theta(Index i, double value) { theta_scaled[i] = static_cast<float>(value / theta_gain); }
+  };
+
+  static Constants derive(const Parameters& p, double dt) {
+    Constants c{};
+    c.membrane = {static_cast<float>(dt / p.tau_m_ms), float(p.e_rest_mv), float(p.e_exc_mv), float(p.e_inh_mv),
+                  float(decay_factor(p.conductances, p.tau_ge_ms, dt, "tau_ge_ms")),
+                  float(decay_factor(p.conductances, p.tau_gi_ms, dt, "tau_gi_ms"))};
+    require_positive("tau_m_ms", p.tau_m_ms);
+    c.v_reset = float(p.v_reset_mv);
+    c.threshold_base = float(p.v_thresh_mv - p.theta_offset_mv);
+    c.refractory_steps = duration_steps(p.refractory_ms, dt, "refractory_ms");
+    require_positive("timer_rate", p.timer_rate);
+    require_non_negative("timer_threshold_ms", p.timer_threshold_ms);
+    c.timer_steps = static_cast<std::int32_t>(std::floor(p.timer_threshold_ms / (p.timer_rate * dt) + 1e-9));
+    c.theta_decay = 1.0 - dt / p.tau_theta_ms;
+    require_positive("tau_theta_ms", p.tau_theta_ms);
+    require_non_negative("theta_plus_mv", p.theta_plus_mv);
+    c.theta_plus = p.theta_plus_mv;
+    return c;
+  }
+
+  static State initial_state(const Parameters& p, std::size_t n) {
+    State s;
+    s.v.assign(n, float(p.v_init_mv));
+    s.ge.assign(n, 0.f);
+    s.gi.assign(n, 0.f);
+    s.theta_scaled.assign(n, float(p.theta_init_mv));
+    s.refractory_left.assign(n, 0);
+    s.since_spike.assign(n, 0);
+    return s;
+  }
+
+  static void integrate(State& s, const Constants& c, const StepContext& ctx) {
+    const std::size_t n = s.v.size();
+    integrate_conductance_membrane(c.membrane, n, s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data());
+    std::int32_t* __restrict since = s.since_spike.data();
+    for (std::size_t i = 0; i < n; ++i) since[i] += since[i] < (1 << 30) ? 1 : 0;
+    if (ctx.learning) {
+      s.theta_gain *= c.theta_decay;
+      if (s.theta_gain < 0.5) fold_theta_gain(s);
+    }
+  }
+
+  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
+    const float gain = static_cast<float>(s.theta_gain);
+    const std::size_t n = s.v.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (s.v[i] > s.theta_scaled[i] * gain + c.threshold_base && s.since_spike[i] > c.timer_steps &&
+          s.refractory_left[i] == 0)
+        spikes.push_back(static_cast<Index>(i));
+  }
+
+  static void reset(State& s, const Constants& c, const StepContext& ctx, std::span<const Index> spiked) {
+    const float theta_step = static_cast<float>(c.theta_plus / s.theta_gain);
+    for (Index i : spiked) {
+      s.v[i] = c.v_reset;
+      s.since_spike[i] = 0;
+      s.refractory_left[i] = c.refractory_steps;
+      if (ctx.learning) s.theta_scaled[i] += theta_step;
+    }
+  }
+
+  static float* port(State& s, std::size_t port) { return port == 0 ? s.ge.data() : s.gi.data(); }
+
+  static double read(const State& s, std::size_t variable, Index i) {
+    switch (variable) {
+      case 0: return s.v[i];
+      case 1: return s.ge[i];
+      case 2: return s.gi[i];
+      case 3: return s.theta(i);
+      default: return s.since_spike[i];
+    }
+  }
+
+ private:
+  static void fold_theta_gain(State& s) {
+    for (float& t : s.theta_scaled) t = static_cast<float>(t * s.theta_gain);
+    s.theta_gain = 1.0;
+  }
+};
+
+static_assert(NeuronModel<LifCondAdaptive>);
+
+}  // namespace neuroshard::models

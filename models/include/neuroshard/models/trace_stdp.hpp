@@ -1,0 +1,106 @@
+#pragma once
+// Trace-based STDP as in the reference implementation. Traces are set to 1 on a spike (not
+// incremented) and decay exactly, exp(-dt_since / tau):
+//   pre-synaptic arrival:  g += w (delivery) ; pre = 1 ; w = clip(w + sign * nu_pre * post1)
+//   post-synaptic spike:   w = clip(w + nu_post * pre * post2_before) ; post1 = post2 = 1
+// sign = +1 is the reference code; sign = -1 is the original depression of Diehl & Cook.
+// Traces live as last-event steps; decays are read from tables of exp(-n dt / tau), cut to zero
+// below 1e-12 (an effect under the resolution of a float weight).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/core/matrix_projection.hpp"
+
+namespace neuroshard::models {
+
+enum class PreTermSign { Potentiate = +1, Depress = -1 };
+
+class TraceStdp {
+ public:
+  struct Parameters {
+    double tau_pre_ms = 20, tau_post1_ms = 20, tau_post2_ms = 40;
+    double nu_pre = 1e-4, nu_post = 1e-2;
+    double w_min = 0, w_max = 1;
+    PreTermSign pre_sign = PreTermSign::Potentiate;
+  };
+
+  TraceStdp() : TraceStdp(Parameters{}) {}
+  explicit TraceStdp(const Parameters& p) : p_(p) {
+    require_positive("tau_pre_ms", p.tau_pre_ms);
+    require_positive("tau_post1_ms", p.tau_post1_ms);
+    require_positive("tau_post2_ms", p.tau_post2_ms);
+    require_non_negative("nu_pre", p.nu_pre);
+    require_non_negative("nu_post", p.nu_post);
+    if (!(p.w_min <= p.w_max)) fail_parameter("w_min must be <= w_max, got w_min = {}, w_max = {}", p.w_min, p.w_max);
+  }
+
+  const Parameters& parameters() const { return p_; }
+
+  void attach(const SynapseMatrix& m, const TimeGrid& time) {
+    pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms());
+    post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms());
+    post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms());
+    last_arrival_.assign(m.size(), kNever);
+    last_post_.assign(m.targets(), kNever);
+    pre_increment_.assign(m.targets(), 0.f);
+  }
+
+  // Once per step before arrivals: the pre-term increment of every target (post1 decayed to now).
+  void begin_step(SynapseMatrix&, const StepContext& ctx) {
+    const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
+    for (std::size_t j = 0; j < last_post_.size(); ++j)
+      pre_increment_[j] = static_cast<float>(scale * trace(post1_table_, ctx.step - last_post_[j]));
+  }
+
+  void on_pre(std::uint32_t k, Index j, float& w, Step t) {
+    last_arrival_[k] = t;
+    w = std::clamp(w + pre_increment_[j], float(p_.w_min), float(p_.w_max));
+  }
+
+  void on_post(SynapseMatrix& m, Index j, Step t) {
+    const double post2 = trace(post2_table_, t - last_post_[j]);
+    float* w = m.weights().data();
+    if (post2 > 0.0) {
+      const double scale = p_.nu_post * post2;
+      for (std::uint32_t k : m.column(j)) {
+        const double pre = trace(pre_table_, t - last_arrival_[k]);
+        w[k] = std::clamp(static_cast<float>(w[k] + scale * pre), float(p_.w_min), float(p_.w_max));
+      }
+    }
+    last_post_[j] = t;
+  }
+
+  // Trace values now, for inspection and tests.
+  double pre_trace(std::uint32_t k, Step now) const { return trace(pre_table_, now - last_arrival_[k]); }
+  double post1_trace(Index j, Step now) const { return trace(post1_table_, now - last_post_[j]); }
+  double post2_trace(Index j, Step now) const { return trace(post2_table_, now - last_post_[j]); }
+
+ private:
+  static constexpr Step kNever = INT64_MIN / 4;
+
+  static std::vector<double> decay_table(double tau_ms, double dt_ms) {
+    std::vector<double> table;
+    for (Step n = 0;; ++n) {
+      const double value = std::exp(-static_cast<double>(n) * dt_ms / tau_ms);
+      if (value < 1e-12) break;
+      table.push_back(value);
+    }
+    return table;
+  }
+  static double trace(const std::vector<double>& table, Step elapsed) {
+    return elapsed >= 0 && elapsed < static_cast<Step>(table.size()) ? table[static_cast<std::size_t>(elapsed)] : 0.0;
+  }
+
+  Parameters p_;
+  std::vector<double> pre_table_, post1_table_, post2_table_;
+  std::vector<Step> last_arrival_;   // per synapse
+  std::vector<Step> last_post_;      // per target neuron
+  std::vector<float> pre_increment_;  // per target neuron, this step
+};
+
+static_assert(PlasticityRule<TraceStdp>);
+
+}  // namespace neuroshard::models

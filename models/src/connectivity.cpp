@@ -1,0 +1,116 @@
+#include "neuroshard/models/connectivity.hpp"
+
+#include <limits>
+
+namespace neuroshard::models {
+
+namespace detail {
+std::uint16_t delay_steps(double delay_ms, const TimeGrid& time) {
+  const Step steps = time.steps(delay_ms, "delay_ms");
+  if (steps > std::numeric_limits<std::uint16_t>::max())
+    fail_parameter("delay_ms = {} is {} steps, more than the {} a synapse can hold", delay_ms, steps,
+                   std::numeric_limits<std::uint16_t>::max());
+  return static_cast<std::uint16_t>(steps);
+}
+}  // namespace detail
+
+namespace {
+
+void require_shape(const char* what, Eigen::Index rows, Eigen::Index cols, const ProjectionSite& site) {
+  if (rows != Eigen::Index(site.source.size()) || cols != Eigen::Index(site.target.size()))
+    fail_parameter("projection {} -> {}: {} is {}x{}, expected {}x{} (source size x target size)", site.source.name(),
+                   site.target.name(), what, rows, cols, site.source.size(), site.target.size());
+}
+
+// A projection whose synapses all share one weight and one delay; the pattern decides the targets.
+template <class Pattern>
+class UniformProjection final : public ProjectionBase {
+ public:
+  UniformProjection(const ProjectionSite& site, float weight, Step delay)
+      : ProjectionBase(site.source, site.target, site.port), weight_(weight), delay_(delay) {}
+
+  Step max_delay_steps() const override { return delay_; }
+  std::size_t synapse_count() const override { return Pattern::synapses(source_.size(), target_.size()); }
+  void deliver_pre(const StepContext& ctx) override {
+    if (ctx.step < delay_) return;
+    for (Index s : source_.history().at(ctx.step - delay_))
+      events_ += Pattern::deliver(port_, target_.size(), s, weight_);
+  }
+
+ private:
+  float weight_;
+  Step delay_;
+};
+
+struct OneToOnePattern {
+  static std::size_t synapses(std::size_t n, std::size_t) { return n; }
+  static std::uint64_t deliver(float* port, std::size_t, Index s, float w) {
+    port[s] += w;
+    return 1;
+  }
+};
+
+struct AllButSelfPattern {
+  static std::size_t synapses(std::size_t n, std::size_t) { return n * (n - 1); }
+  static std::uint64_t deliver(float* __restrict port, std::size_t n, Index s, float w) {
+    for (std::size_t j = 0; j < s; ++j) port[j] += w;
+    for (std::size_t j = s + 1; j < n; ++j) port[j] += w;
+    return n - 1;
+  }
+};
+
+void require_same_size(const char* pattern, const ProjectionSite& site) {
+  if (site.source.size() != site.target.size())
+    fail_parameter("projection {} -> {}: {} needs populations of equal size, got {} and {}", site.source.name(),
+                   site.target.name(), pattern, site.source.size(), site.target.size());
+}
+
+}  // namespace
+
+SynapseMatrix Dense::matrix(const ProjectionSite& site) const {
+  require_shape("weights", weights.rows(), weights.cols(), site);
+  const bool per_synapse_delay = delays_ms.size() > 0;
+  if (per_synapse_delay) require_shape("delays_ms", delays_ms.rows(), delays_ms.cols(), site);
+  const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time);
+  std::vector<Synapse> synapses;
+  synapses.reserve(static_cast<std::size_t>(weights.size()));
+  for (Index i = 0; i < site.source.size(); ++i)
+    for (Index j = 0; j < site.target.size(); ++j)
+      synapses.push_back({i, j, weights(i, j), per_synapse_delay ? detail::delay_steps(delays_ms(i, j), site.time) : uniform});
+  return SynapseMatrix(site.source.size(), site.target.size(), synapses);
+}
+
+SynapseMatrix Sparse::matrix(const ProjectionSite& site) const {
+  const std::size_t sources = site.source.size();
+  if (row_offsets.size() != sources + 1)
+    fail_parameter("projection {} -> {}: row_offsets has {} entries, expected {} (sources + 1)", site.source.name(),
+                   site.target.name(), row_offsets.size(), sources + 1);
+  if (row_offsets.back() != targets.size() || weights.size() != targets.size())
+    fail_parameter("projection {} -> {}: row_offsets ends at {}, targets has {} and weights {} entries; all must agree",
+                   site.source.name(), site.target.name(), row_offsets.back(), targets.size(), weights.size());
+  if (!delays_ms.empty() && delays_ms.size() != targets.size())
+    fail_parameter("projection {} -> {}: delays_ms has {} entries, expected {}", site.source.name(),
+                   site.target.name(), delays_ms.size(), targets.size());
+  const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time);
+  std::vector<Synapse> synapses;
+  synapses.reserve(targets.size());
+  for (Index i = 0; i < sources; ++i) {
+    if (row_offsets[i] > row_offsets[i + 1])
+      fail_parameter("row_offsets must not decrease, got {} then {} at source {}", row_offsets[i], row_offsets[i + 1], i);
+    for (std::uint32_t k = row_offsets[i]; k < row_offsets[i + 1]; ++k)
+      synapses.push_back({i, targets[k], weights[k], delays_ms.empty() ? uniform : detail::delay_steps(delays_ms[k], site.time)});
+  }
+  return SynapseMatrix(sources, site.target.size(), synapses);
+}
+
+std::unique_ptr<ProjectionBase> OneToOne::build(const ProjectionSite& site) const {
+  require_same_size("one-to-one", site);
+  return std::make_unique<UniformProjection<OneToOnePattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
+}
+
+std::unique_ptr<ProjectionBase> AllToAllButSelf::build(const ProjectionSite& site) const {
+  require_same_size("all-to-all-but-self", site);
+  return std::make_unique<UniformProjection<AllButSelfPattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
+}
+
+}  // namespace neuroshard::models
