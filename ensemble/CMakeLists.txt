@@ -1,0 +1,6 @@
+# Every source file in src/ belongs to the library (one responsibility per file).
+file(GLOB ENSEMBLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+neuroshard_library(ensemble
+  SOURCES ${ENSEMBLE_SOURCES}
+  PUBLIC_DEPENDS neuroshard::models nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog)

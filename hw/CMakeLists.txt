@@ -1,0 +1,4 @@
+file(GLOB HW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+neuroshard_library(hw
+  SOURCES ${HW_SOURCES}
+  PUBLIC_DEPENDS neuroshard::models nlohmann_json::nlohmann_json)
