@@ -1,5 +1,8 @@
 # Every source file in src/ belongs to the library (one responsibility per file).
 file(GLOB ENSEMBLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT ENSEMBLE_SOURCES)
+  return()  # nothing to build yet
+endif()
 neuroshard_library(ensemble
   SOURCES ${ENSEMBLE_SOURCES}
   PUBLIC_DEPENDS neuroshard::models nlohmann_json::nlohmann_json
