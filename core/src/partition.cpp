@@ -26,7 +26,8 @@ void Partition::adopt(std::unique_ptr<ProjectionBase> projection) {
     fail_parameter("projection {} -> {}: both populations must belong to this partition", projection->source().name(),
                    projection->target().name());
   if (projection->max_delay_steps() > max_delay_steps_)
-    fail_parameter("projection {} -> {}: delay of {} ms exceeds the spike queue length max_delay_ms = {} ms",
+    // {:g}: the delay as written (12 * 0.1 ms prints as 1.2, not 1.2000000000000002).
+    fail_parameter("projection {} -> {}: delay of {:g} ms exceeds the spike queue length max_delay_ms = {} ms",
                    projection->source().name(), projection->target().name(),
                    time_.ms(projection->max_delay_steps()), config_.max_delay_ms);
   projections_.push_back(std::move(projection));
