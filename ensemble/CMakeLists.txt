@@ -7,3 +7,6 @@ neuroshard_library(ensemble
   SOURCES ${ENSEMBLE_SOURCES}
   PUBLIC_DEPENDS neuroshard::models nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog)
+# Pre-processing reproduces numpy's float64 arithmetic bit for bit: no fused multiply-add there.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/preprocess.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
