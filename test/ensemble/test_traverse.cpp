@@ -276,3 +276,37 @@ TEST(PlaceBlocks, ConsecutiveBlocksWithAShorterLastOne) {
   EXPECT_THROW(ens::place_blocks(0, 10, 0), ns::ParameterError);
   EXPECT_THROW(ens::place_blocks(10, 0), ns::ParameterError);
 }
+
+// The data shipped in data/ for runs without arguments: places 500..699 of nordland-sw and the
+// corridor set, copied unchanged.
+TEST(EmbeddedData, NordlandMiniIsTheFirst200TestPlaces) {
+  const fs::path mini = fs::path(NEUROSHARD_FIXTURES).parent_path().parent_path() / "data" / "nordland-mini";
+  const fs::path frames = mini / "frames.txt";
+  const std::vector<ens::Traverse> shipped =
+      ens::common_places({ens::apply_frame_filter(ens::traverse_from_folder(mini / "summer", "images-*.png"), frames),
+                          ens::apply_frame_filter(ens::traverse_from_folder(mini / "winter", "images-*.png"), frames)});
+  ASSERT_EQ(shipped[0].size(), 200u);
+  ASSERT_EQ(shipped[1].size(), 200u);
+  EXPECT_EQ(names_of(shipped[0]), ens::read_name_list(frames));
+
+  const std::vector<ens::Traverse> full = ens::common_places(
+      {ens::apply_frame_filter(ens::traverse_from_folder(kNordland / "summer", "images-*.png"), kFilter),
+       ens::apply_frame_filter(ens::traverse_from_folder(kNordland / "winter", "images-*.png"), kFilter)});
+  for (std::size_t i = 0; i < 200; ++i) {
+    EXPECT_EQ(shipped[0].files[i].filename(), full[0].files[500 + i].filename()) << i;
+  }
+  const ens::Traverse first_two{"w", mini, {shipped[1].files[0], shipped[1].files[199]}};
+  const ens::Traverse originals{"w", kNordland, {full[1].files[500], full[1].files[699]}};
+  EXPECT_EQ(ens::load_images(first_two), ens::load_images(originals));
+}
+
+TEST(EmbeddedData, CorridorHas111AlignedPlaces) {
+  const fs::path corridor = fs::path(NEUROSHARD_FIXTURES).parent_path().parent_path() / "data" / "corridor";
+  const std::vector<ens::Traverse> aligned = ens::common_places(
+      {ens::traverse_from_folder(corridor / "ref", "*.jpg"), ens::traverse_from_folder(corridor / "query", "*.jpg")});
+  ASSERT_EQ(aligned[0].size(), 111u);
+  EXPECT_EQ(aligned[0].files.front().filename(), "0000000.jpg");
+  EXPECT_EQ(aligned[1].files.back().filename(), "0000110.jpg");
+  EXPECT_TRUE(fs::exists(corridor / "LICENSE_VPR-Bench_MIT.txt"));
+  EXPECT_EQ(ens::load_images(aligned[1]).size(), 111u);
+}
