@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <iterator>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/simulator.hpp"
@@ -72,7 +74,8 @@ std::string trimmed(const std::string& line) {
 }
 
 // The meaningful lines of a list file with their 1-based line numbers.
-std::vector<std::pair<std::size_t, std::string>> read_list_lines(const fs::path& list_file, std::string_view what) {
+std::vector<std::pair<std::size_t, std::string>> read_list_lines(const fs::path& list_file,
+                                                                  std::string_view what) {
   std::error_code error;
   if (!fs::exists(list_file, error)) fail_data("{} {} does not exist", what, list_file.string());
   if (fs::is_directory(list_file, error)) fail_data("{} {} is a folder, expected a text file", what, list_file.string());
@@ -185,7 +188,8 @@ std::vector<Traverse> common_places(const std::vector<Traverse>& traverses) {
   for (const Traverse& traverse : traverses) common.push_back(Traverse{traverse.name, traverse.source, {}});
   for (const fs::path& file : traverses.front().files) {
     const std::string name = file_name(file);
-    const bool everywhere = std::all_of(by_name.begin(), by_name.end(), [&](const auto& m) { return m.contains(name); });
+    const bool everywhere =
+        std::all_of(by_name.begin(), by_name.end(), [&](const auto& files) { return files.contains(name); });
     if (!everywhere) continue;
     for (std::size_t t = 0; t < traverses.size(); ++t) common[t].files.push_back(*by_name[t].at(name));
   }
@@ -207,7 +211,8 @@ std::vector<PlaceImage> load_images(const Traverse& traverse, const PreprocessCo
   for (std::size_t i = 0; i < loaded.size(); ++i) {
     const SourceSize size = loaded[i].source, expected = loaded.front().source;
     if (size != expected) {
-      fail_data("image {} is {}x{} pixels but {}, the first frame of {}, is {}x{}; a traverse's frames must share one size",
+      fail_data("image {} is {}x{} pixels but {}, the first frame of {}, is {}x{}; the frames of a traverse must "
+                "share one size",
                 traverse.files[i].string(), size.width, size.height, traverse.files.front().string(),
                 describe(traverse), expected.width, expected.height);
     }
