@@ -4,3 +4,7 @@ foreach(source ${TESTS})
   get_filename_component(name ${source} NAME_WE)
   neuroshard_test(ensemble_${name} SOURCES ${source} LIBS neuroshard::ensemble)
 endforeach()
+# The report test decodes the pictures it wrote.
+if(TARGET ensemble_test_report)
+  target_link_libraries(ensemble_test_report PRIVATE opencv_imgcodecs)
+endif()

@@ -1,0 +1,80 @@
+#pragma once
+// Place-recognition accuracy of a score matrix (queries x places, higher = better match).
+//
+// Conventions, shared by every method so that numbers can be compared:
+// - Prediction of a query: the place with the highest score; among equal best scores the lowest
+//   place index. `ties` counts the (non-silent) queries whose best score was shared.
+// - A silent query (its network produced no spike) has no prediction, is a miss for every
+//   metric, and has the lowest confidence (-infinity).
+// - P@100R: fraction of all queries whose forced best match is correct (= R@1).
+// - R@N: fraction of queries with a correct place among the N best-ranked places; ranking is by
+//   score, equal scores ranked by lowest place index.
+// - Precision-recall curve: the confidence of a query is its best score. The threshold sweeps
+//   the distinct confidences from high to low; at threshold t every query with confidence >= t
+//   is accepted: precision = correct accepted / accepted, recall = correct accepted / queries.
+//   (The final point accepts every query, so its precision equals P@100R.)
+// - AUC: step-wise average precision, AUC = sum_i (R_i - R_{i-1}) * P_i over the curve points in
+//   sweep order with R_0 = 0 (no interpolation between points).
+// - Recall at 100 % precision: the largest recall of a point whose precision is exactly 1, or 0.
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "neuroshard/ensemble/ground_truth.hpp"
+
+namespace neuroshard::ensemble {
+
+// The N of the reported R@N.
+inline constexpr std::array<int, 6> kReportedRecallN{1, 5, 10, 15, 20, 25};
+// Evaluation computes R@N for every N in 1..kMaxRecallN.
+inline constexpr int kMaxRecallN = 25;
+// Prediction of a silent query.
+inline constexpr std::ptrdiff_t kNoPrediction = -1;
+
+struct PrecisionRecallPoint {
+  double threshold = 0.0;  // accepted: confidence >= threshold (-infinity for the silent queries)
+  std::size_t accepted = 0;
+  std::size_t correct = 0;  // correct among accepted
+  double precision = 0.0;
+  double recall = 0.0;
+};
+
+struct Evaluation {
+  std::size_t queries = 0;
+  std::size_t places = 0;
+  std::size_t silent = 0;                   // queries without any spike
+  std::vector<std::ptrdiff_t> predictions;  // per query: best place, kNoPrediction when silent
+  std::vector<bool> correct;                // per query: prediction is a correct place
+  std::size_t ties = 0;                     // non-silent queries whose best score was shared
+  double p_at_100r = 0.0;
+  std::vector<double> recall_curve;  // recall_curve[n - 1] = R@n for n = 1..kMaxRecallN
+  std::vector<PrecisionRecallPoint> pr_curve;
+  double pr_auc = 0.0;  // step-wise average precision
+  double recall_at_100p = 0.0;
+
+  // R@n for 1 <= n <= kMaxRecallN (throws ParameterError otherwise).
+  double recall_at(int n) const;
+};
+
+// Name of the AUC rule, written next to the number in result files.
+inline constexpr const char* kPrAucRule = "step-wise average precision: sum_i (R_i - R_{i-1}) * P_i, R_0 = 0";
+
+// Throws ParameterError when the shapes of scores, truth and silent disagree (silent may be
+// empty: no query is silent), when the matrix is empty, or when a score is not finite.
+Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, const std::vector<bool>& silent = {});
+
+// Sequence matching over L consecutive queries and places. With D = max(S) - S (max over the
+// whole matrix), D_L[q, p] is the mean of D[q + k, p + k] over k = 0 .. n - 1 with
+// n = min(L, queries - q, places - p): near the last query or place the window is shortened to
+// the pairs that exist and averaged, so edge cells are on the same scale as the others and are
+// not penalised. Returns -D_L (higher = better), so evaluate() applies unchanged. For interior
+// cells -D_L = (sum_{k<L} S[q + k, p + k]) / L - max(S). L = 1 gives S - max(S).
+Eigen::MatrixXd sequence_scores(const Eigen::MatrixXd& scores, int length);
+
+// The silent flags that go with sequence_scores: query q is silent when every query of its
+// window q .. min(q + L, queries) - 1 is silent.
+std::vector<bool> sequence_silent(const std::vector<bool>& silent, int length);
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,70 @@
+#pragma once
+// Result files of an evaluation: one entry per method, as JSON (results.json), as CSV rows
+// (results.csv), as pictures of the precision-recall and recall@N curves (PNG and SVG), and as
+// a text table for the terminal. Accuracy numbers are fractions in [0, 1] in the files and
+// percentages in the table. Every file is written atomically.
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "neuroshard/ensemble/metrics.hpp"
+
+namespace neuroshard::ensemble {
+
+// A hyper-parameter chosen by tuning, with where it came from, e.g.
+// {"theta_h", 20, "calibration block places 0..499, best P@100R over {0, 5, ..., 200}"}.
+struct TunedParameter {
+  std::string name;
+  nlohmann::ordered_json value;
+  std::string source;
+};
+
+struct StageTime {
+  std::string stage;  // e.g. "train", "record", "calibrate", "query"
+  double seconds = 0.0;
+};
+
+// Everything the result files hold about one method under one protocol; filled by the caller.
+struct MethodResult {
+  std::string protocol;      // e.g. "nordland-sw"
+  std::string method;        // e.g. "ensemble-snn", "sad", "ensemble-snn+seq4"
+  std::string ground_truth;  // e.g. "same place index, tolerance 0"
+  Evaluation evaluation;
+  std::vector<TunedParameter> tuned;
+  std::uint64_t seed = 0;
+  std::vector<StageTime> stage_seconds;  // in the order the stages ran
+  std::string software_version;
+};
+
+// The results.json document:
+// {"format": "neuroshard-results", "format_version": 1, "results": [entry, ...]} where an entry
+// holds protocol, method, ground_truth, queries, places, silent_queries, p_at_100r,
+// recall_at {"1", "5", "10", "15", "20", "25"}, pr_auc, pr_auc_rule, recall_at_100p, ties,
+// tuned [{name, value, source}], seed, stage_seconds {stage: seconds}, software_version and
+// curves {precision_recall: [{threshold, precision, recall}], recall_at_n: [R@1 .. R@25]}
+// (the threshold of the silent queries, -infinity, is written as null).
+nlohmann::ordered_json results_to_json(std::span<const MethodResult> results);
+
+// A header line and one row per method (RFC 4180 quoting). Stage times are one column per stage
+// name ("seconds_<stage>", in order of first appearance, empty where a method lacks the stage);
+// tuned parameters are one column "name=value (source); ...".
+std::string results_csv(std::span<const MethodResult> results);
+
+// Aligned text table: protocol, method, queries, P@100R, R@5, R@10, R@25, AUC, R@100P, ties, silent.
+std::string comparison_table(std::span<const MethodResult> results);
+
+// Precision (y) against recall (x), one polyline per method, in percent.
+std::string pr_curve_svg(std::span<const MethodResult> results);
+std::vector<std::uint8_t> pr_curve_png(std::span<const MethodResult> results);
+// R@N (y) against N = 1..25 (x), one polyline per method.
+std::string recall_at_n_svg(std::span<const MethodResult> results);
+std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results);
+
+// Writes results.json, results.csv, pr_curve.png, pr_curve.svg, recall_at_n.png and
+// recall_at_n.svg into `folder` (created when missing).
+void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results);
+
+}  // namespace neuroshard::ensemble
