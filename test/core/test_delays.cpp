@@ -4,12 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <array>
 #include <map>
-#include <span>
-#include <string_view>
 #include <vector>
 
+#include "../support/input_probe.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -17,29 +15,9 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 using ::testing::HasSubstr;
+using test_support::InputProbe;
 
 constexpr double kDt = 0.1;
-
-// A target that never fires and whose port "in" is cleared at the start of every step, so that
-// the value monitored after step s is exactly what arrived during step s.
-struct InputProbe {
-  static constexpr std::string_view name = "input_probe";
-  static constexpr std::array<std::string_view, 1> ports{"in"};
-  static constexpr std::array<std::string_view, 1> variables{"in"};
-  struct Parameters {};
-  struct Constants {};
-  struct State {
-    std::vector<float> in;
-  };
-  static Constants derive(const Parameters&, double) { return {}; }
-  static State initial_state(const Parameters&, std::size_t n) { return {std::vector<float>(n, 0.f)}; }
-  static void integrate(State& s, const Constants&, const StepContext&) { std::fill(s.in.begin(), s.in.end(), 0.f); }
-  static void threshold(State&, const Constants&, const StepContext&, std::vector<Index>&) {}
-  static void reset(State&, const Constants&, const StepContext&, std::span<const Index>) {}
-  static float* port(State& s, std::size_t) { return s.in.data(); }
-  static double read(const State& s, std::size_t, Index i) { return s.in[i]; }
-};
-static_assert(NeuronModel<InputProbe>);
 
 struct Emission {
   Step step;
