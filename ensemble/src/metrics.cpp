@@ -25,6 +25,7 @@ void check_inputs(const Eigen::MatrixXd& scores, const GroundTruth& truth, const
   if (!silent.empty() && silent.size() != queries) {
     fail_parameter("evaluate: {} silent flags for {} queries", silent.size(), queries);
   }
+  if (scores.allFinite()) return;
   for (Eigen::Index p = 0; p < scores.cols(); ++p) {
     for (Eigen::Index q = 0; q < scores.rows(); ++q) {
       if (!std::isfinite(scores(q, p))) fail_parameter("evaluate: score of query {}, place {} is {}", q, p, scores(q, p));
@@ -118,14 +119,14 @@ Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, con
   std::vector<double> confidence(result.queries, -std::numeric_limits<double>::infinity());
   std::vector<std::size_t> hits_at_rank(kMaxRecallN, 0);  // hits_at_rank[r]: best correct place ranked r
   std::size_t correct_count = 0;
-  // One contiguous row per query.
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = scores;
+  // The scores of one query at a time, contiguous (the matrix is column-major).
+  std::vector<double> row(result.places);
   for (std::size_t q = 0; q < result.queries; ++q) {
     if (!silent.empty() && silent[q]) {
       ++result.silent;
       continue;
     }
-    const std::span<const double> row(rows.data() + q * result.places, result.places);
+    Eigen::Map<Eigen::RowVectorXd>(row.data(), scores.cols()) = scores.row(static_cast<Eigen::Index>(q));
     const QueryOutcome outcome = rank_query(row, truth.correct_places(q));
     result.predictions[q] = static_cast<std::ptrdiff_t>(outcome.best);
     result.correct[q] = outcome.correct;

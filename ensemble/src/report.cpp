@@ -54,11 +54,16 @@ nlohmann::ordered_json entry_to_json(const MethodResult& result) {
   for (const StageTime& stage : result.stage_seconds) seconds[stage.stage] = stage.seconds;
   entry["stage_seconds"] = seconds;
   entry["software_version"] = result.software_version;
-  nlohmann::ordered_json pr_curve = nlohmann::ordered_json::array();
+  // Curves as columns: one array per quantity, index i is the i-th threshold of the sweep.
+  nlohmann::ordered_json thresholds = nlohmann::ordered_json::array();
+  nlohmann::ordered_json precision = nlohmann::ordered_json::array();
+  nlohmann::ordered_json recall = nlohmann::ordered_json::array();
   for (const PrecisionRecallPoint& point : evaluation.pr_curve) {
-    nlohmann::ordered_json threshold = std::isfinite(point.threshold) ? nlohmann::ordered_json(point.threshold) : nullptr;
-    pr_curve.push_back({{"threshold", threshold}, {"precision", point.precision}, {"recall", point.recall}});
+    thresholds.push_back(std::isfinite(point.threshold) ? nlohmann::ordered_json(point.threshold) : nullptr);
+    precision.push_back(point.precision);
+    recall.push_back(point.recall);
   }
+  const nlohmann::ordered_json pr_curve{{"threshold", thresholds}, {"precision", precision}, {"recall", recall}};
   entry["curves"] = {{"precision_recall", pr_curve}, {"recall_at_n", evaluation.recall_curve}};
   return entry;
 }
@@ -90,17 +95,13 @@ struct Colour {
   std::uint8_t red, green, blue;
 };
 
-// Ten well separated colours (the "tableau" palette); methods beyond ten reuse them.
-constexpr std::array<Colour, 10> kPalette{{{31, 119, 180},
-                                           {255, 127, 14},
-                                           {44, 160, 44},
-                                           {214, 39, 40},
-                                           {148, 103, 189},
-                                           {140, 86, 75},
-                                           {227, 119, 194},
-                                           {127, 127, 127},
-                                           {188, 189, 34},
-                                           {23, 190, 207}}};
+// Twenty well separated colours, the first ten of the "tableau" palette; methods beyond twenty
+// reuse them.
+constexpr std::array<Colour, 20> kPalette{{{31, 119, 180}, {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
+                                           {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
+                                           {188, 189, 34},  {23, 190, 207}, {0, 0, 128},     {128, 128, 0},
+                                           {0, 128, 128},   {128, 0, 0},    {230, 171, 2},   {102, 166, 30},
+                                           {231, 41, 138},  {64, 64, 64},   {251, 128, 114}, {0, 90, 50}}};
 
 struct Point {
   double x, y;

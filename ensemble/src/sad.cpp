@@ -1,5 +1,7 @@
 #include "neuroshard/ensemble/sad.hpp"
 
+#include <algorithm>
+
 #include "neuroshard/core/simulator.hpp"
 
 namespace neuroshard::ensemble {
@@ -21,15 +23,22 @@ std::uint32_t sum_of_absolute_differences(const PlaceImage& a, const PlaceImage&
 
 Eigen::MatrixXd sad_scores(const std::vector<PlaceImage>& references, const std::vector<PlaceImage>& queries,
                            unsigned threads) {
-  const auto query_count = static_cast<Eigen::Index>(queries.size());
-  const auto reference_count = static_cast<Eigen::Index>(references.size());
-  // Row-major while filling, so that each worker writes one contiguous row.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> scores(query_count, reference_count);
+  const std::size_t query_count = queries.size();
+  Eigen::MatrixXd scores(static_cast<Eigen::Index>(query_count), static_cast<Eigen::Index>(references.size()));
   constexpr double kScale = 1.0 / static_cast<double>(kPixels);
-  parallel_for(queries.size(), threads, [&](std::size_t q) {
-    double* row = scores.data() + static_cast<Eigen::Index>(q) * reference_count;
+  // A task takes a few consecutive queries: each reference image is read once for all of them
+  // while they stay in the L1 cache, and their scores for one place are adjacent in the
+  // column-major result.
+  constexpr std::size_t kQueriesPerTask = 8;
+  const std::size_t tasks = (query_count + kQueriesPerTask - 1) / kQueriesPerTask;
+  parallel_for(tasks, threads, [&](std::size_t task) {
+    const std::size_t first = task * kQueriesPerTask;
+    const std::size_t last = std::min(query_count, first + kQueriesPerTask);
     for (std::size_t p = 0; p < references.size(); ++p) {
-      row[p] = -static_cast<double>(sum_of_absolute_differences(queries[q], references[p])) * kScale;
+      for (std::size_t q = first; q < last; ++q) {
+        scores(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(p)) =
+            -static_cast<double>(sum_of_absolute_differences(queries[q], references[p])) * kScale;
+      }
     }
   });
   return scores;

@@ -154,10 +154,12 @@ TEST_F(Report, ResultsJsonRoundTrip) {
   EXPECT_DOUBLE_EQ(snn.at("stage_seconds").at("query").get<double>(), 1.25);
   EXPECT_EQ(snn.at("software_version"), "0.1.0");
   const auto& pr = snn.at("curves").at("precision_recall");
-  ASSERT_EQ(pr.size(), 5u);
-  EXPECT_DOUBLE_EQ(pr.at(0).at("threshold").get<double>(), 0.9);
-  EXPECT_DOUBLE_EQ(pr.at(2).at("precision").get<double>(), 2.0 / 3.0);
-  EXPECT_TRUE(pr.at(4).at("threshold").is_null());  // the silent queries' -infinity
+  for (const char* column : {"threshold", "precision", "recall"}) ASSERT_EQ(pr.at(column).size(), 5u) << column;
+  EXPECT_DOUBLE_EQ(pr.at("threshold").at(0).get<double>(), 0.9);
+  EXPECT_DOUBLE_EQ(pr.at("precision").at(2).get<double>(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(pr.at("recall").at(2).get<double>(), 0.4);
+  EXPECT_TRUE(pr.at("threshold").at(4).is_null());  // the silent queries' -infinity
+  EXPECT_DOUBLE_EQ(pr.at("precision").at(4).get<double>(), 0.4);
   EXPECT_EQ(snn.at("curves").at("recall_at_n").size(), static_cast<std::size_t>(kMaxRecallN));
   const auto& sad = document.at("results").at(1);
   EXPECT_EQ(sad.at("method"), "sad, \"patch 7\"");

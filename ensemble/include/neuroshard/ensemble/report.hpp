@@ -44,8 +44,9 @@ struct MethodResult {
 // holds protocol, method, ground_truth, queries, places, silent_queries, p_at_100r,
 // recall_at {"1", "5", "10", "15", "20", "25"}, pr_auc, pr_auc_rule, recall_at_100p, ties,
 // tuned [{name, value, source}], seed, stage_seconds {stage: seconds}, software_version and
-// curves {precision_recall: [{threshold, precision, recall}], recall_at_n: [R@1 .. R@25]}
-// (the threshold of the silent queries, -infinity, is written as null).
+// curves {precision_recall: {threshold: [...], precision: [...], recall: [...]} (index i is the
+// i-th point of the sweep; the threshold of the silent queries, -infinity, is written as null),
+// recall_at_n: [R@1 .. R@25]}.
 nlohmann::ordered_json results_to_json(std::span<const MethodResult> results);
 
 // A header line and one row per method (RFC 4180 quoting). Stage times are one column per stage

@@ -11,8 +11,8 @@
 
 namespace neuroshard::ensemble {
 
-// Returns a queries x references matrix. `threads` workers share the queries (0: every hardware
-// thread); the result does not depend on the thread count.
+// Returns a queries x references matrix. `threads` workers share the queries in blocks of 8
+// (0: every hardware thread); the result does not depend on the thread count.
 Eigen::MatrixXd sad_scores(const std::vector<PlaceImage>& references, const std::vector<PlaceImage>& queries,
                            unsigned threads = 0);
 
