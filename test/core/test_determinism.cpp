@@ -23,6 +23,7 @@ struct SmallExpert {
   SpikeRasterMonitor* inh_spikes;
   MatrixProjection<TraceStdp>* plastic;
   Population<LifCondAdaptive>* exc;
+  std::vector<float> initial_weights;  // after normalisation, before any learning
 };
 
 SmallExpert build_expert(Partition& p) {
@@ -43,18 +44,19 @@ SmallExpert build_expert(Partition& p) {
   for (float& r : rates) r = float(63.75 * p.rng().uniform());
   input.state().set_rates(rates);
   p.set_learning(true);
-  return {&p.monitor_spikes(input), &p.monitor_spikes(exc), &p.monitor_spikes(inh), &plastic, &exc};
+  return {&p.monitor_spikes(input), &p.monitor_spikes(exc), &p.monitor_spikes(inh), &plastic, &exc,
+          {plastic.matrix().weights().begin(), plastic.matrix().weights().end()}};
 }
 
 struct Outcome {
   std::vector<SpikeEvent> input, exc, inh;
-  std::vector<float> weights;
+  std::vector<float> initial_weights, weights;
   std::vector<double> theta;
   friend bool operator==(const Outcome&, const Outcome&) = default;
 };
 
 Outcome outcome_of(const SmallExpert& e) {
-  Outcome o{e.input_spikes->events(), e.exc_spikes->events(), e.inh_spikes->events(),
+  Outcome o{e.input_spikes->events(), e.exc_spikes->events(), e.inh_spikes->events(), e.initial_weights,
             {e.plastic->matrix().weights().begin(), e.plastic->matrix().weights().end()}, {}};
   for (Index i = 0; i < kExcitatory; ++i) o.theta.push_back(e.exc->state().theta(i));
   return o;
@@ -85,6 +87,7 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalSpikesAndWeights) {
     // The network is alive, or identical rasters would prove nothing.
     ASSERT_GT(single[k].exc.size(), 5u) << "partition " << k;
     ASSERT_GT(single[k].inh.size(), 0u) << "partition " << k;
+    ASSERT_NE(single[k].weights, single[k].initial_weights) << "STDP changed no weight in partition " << k;
     EXPECT_TRUE(single[k].input == dual[k].input) << "input raster of partition " << k;
     EXPECT_TRUE(single[k].exc == dual[k].exc) << "excitatory raster of partition " << k;
     EXPECT_TRUE(single[k].inh == dual[k].inh) << "inhibitory raster of partition " << k;
@@ -92,6 +95,9 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalSpikesAndWeights) {
     EXPECT_TRUE(single[k].theta == dual[k].theta) << "theta of partition " << k;
     EXPECT_TRUE(single[k] == more_threads_than_cores[k]) << "partition " << k << " with 4 threads";
   }
+  std::size_t exc_spikes = 0;
+  for (const auto& o : single) exc_spikes += o.exc.size();
+  RecordProperty("excitatory_spikes", std::to_string(exc_spikes));
   // Different keys are different experts.
   for (std::size_t k = 1; k < kPartitions; ++k) EXPECT_FALSE(single[k].exc == single[0].exc) << "partition " << k;
 }
