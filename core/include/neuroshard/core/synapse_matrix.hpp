@@ -47,6 +47,7 @@ class SynapseMatrix {
   std::span<float> weights() { return weight_; }
   std::span<const float> weights() const { return weight_; }
   std::span<const Index> target_ids() const { return target_; }
+  std::span<const std::uint16_t> delays() const { return delay_; }
 
  private:
   std::size_t stride() const { return static_cast<std::size_t>(max_delay_) + 1; }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/models/conductance_membrane.hpp"
 #include "neuroshard/models/integration.hpp"
 
@@ -58,8 +59,9 @@ struct LifCond {
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    for (std::size_t i = 0; i < s.v.size(); ++i)
-      if (s.v[i] > c.v_thresh && s.refractory_left[i] == 0) spikes.push_back(static_cast<Index>(i));
+    const float* __restrict v = s.v.data();
+    const std::int32_t* __restrict refractory = s.refractory_left.data();
+    collect_spikes(s.v.size(), [&](std::size_t i) { return (v[i] > c.v_thresh) & (refractory[i] == 0); }, spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/models/conductance_membrane.hpp"
 #include "neuroshard/models/integration.hpp"
 
@@ -93,11 +94,16 @@ struct LifCondAdaptive {
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
     const float gain = static_cast<float>(s.theta_gain);
-    const std::size_t n = s.v.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.v[i] > s.theta_scaled[i] * gain + c.threshold_base && s.since_spike[i] > c.timer_steps &&
-          s.refractory_left[i] == 0)
-        spikes.push_back(static_cast<Index>(i));
+    const float* __restrict v = s.v.data();
+    const float* __restrict theta = s.theta_scaled.data();
+    const std::int32_t* __restrict since = s.since_spike.data();
+    const std::int32_t* __restrict refractory = s.refractory_left.data();
+    collect_spikes(
+        s.v.size(),
+        [&](std::size_t i) {
+          return (v[i] > theta[i] * gain + c.threshold_base) & (since[i] > c.timer_steps) & (refractory[i] == 0);
+        },
+        spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext& ctx, std::span<const Index> spiked) {

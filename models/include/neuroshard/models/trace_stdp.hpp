@@ -43,21 +43,30 @@ class TraceStdp {
     pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms());
     post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms());
     post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms());
-    last_arrival_.assign(m.size(), kNever);
+    last_arrival_.assign(m.size(), kNeverArrived);
     last_post_.assign(m.targets(), kNever);
+    w_min_ = static_cast<float>(p_.w_min);
+    w_max_ = static_cast<float>(p_.w_max);
     pre_increment_.assign(m.targets(), 0.f);
   }
 
   // Once per step before arrivals: the pre-term increment of every target (post1 decayed to now).
+  // Branch-free (the tables end in a zero that every elapsed time beyond them maps to), so the
+  // loop vectorises with gathers.
   void begin_step(SynapseMatrix&, const StepContext& ctx) {
+    if (ctx.step - epoch_ > kRebaseAfter) rebase(ctx.step);
     const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
+    const Step last_entry = static_cast<Step>(post1_table_.size()) - 1;
+    const double* __restrict table = post1_table_.data();
+    const Step* __restrict last_post = last_post_.data();
+    float* __restrict increment = pre_increment_.data();
     for (std::size_t j = 0; j < last_post_.size(); ++j)
-      pre_increment_[j] = static_cast<float>(scale * trace(post1_table_, ctx.step - last_post_[j]));
+      increment[j] = static_cast<float>(scale * table[std::min(ctx.step - last_post[j], last_entry)]);
   }
 
   void on_pre(std::uint32_t k, Index j, float& w, Step t) {
-    last_arrival_[k] = t;
-    w = std::clamp(w + pre_increment_[j], float(p_.w_min), float(p_.w_max));
+    last_arrival_[k] = static_cast<std::int32_t>(t - epoch_);
+    w = std::clamp(w + pre_increment_[j], w_min_, w_max_);
   }
 
   void on_post(SynapseMatrix& m, Index j, Step t) {
@@ -66,7 +75,7 @@ class TraceStdp {
     if (post2 > 0.0) {
       const double scale = p_.nu_post * post2;
       for (std::uint32_t k : m.column(j)) {
-        const double pre = trace(pre_table_, t - last_arrival_[k]);
+        const double pre = trace(pre_table_, t - arrival_step(k));
         w[k] = std::clamp(static_cast<float>(w[k] + scale * pre), float(p_.w_min), float(p_.w_max));
       }
     }
@@ -74,12 +83,26 @@ class TraceStdp {
   }
 
   // Trace values now, for inspection and tests.
-  double pre_trace(std::uint32_t k, Step now) const { return trace(pre_table_, now - last_arrival_[k]); }
+  double pre_trace(std::uint32_t k, Step now) const { return trace(pre_table_, now - arrival_step(k)); }
   double post1_trace(Index j, Step now) const { return trace(post1_table_, now - last_post_[j]); }
   double post2_trace(Index j, Step now) const { return trace(post2_table_, now - last_post_[j]); }
 
  private:
   static constexpr Step kNever = INT64_MIN / 4;
+  // Arrival steps are stored as 32-bit offsets from an epoch (half the memory traffic of the
+  // hot loop); the epoch moves forward long before an offset could overflow.
+  static constexpr std::int32_t kNeverArrived = INT32_MIN;
+  static constexpr Step kRebaseAfter = Step{1} << 30;
+
+  Step arrival_step(std::uint32_t k) const {
+    return last_arrival_[k] == kNeverArrived ? kNever : epoch_ + last_arrival_[k];
+  }
+  void rebase(Step now) {
+    const Step shift = now - epoch_ - (Step{1} << 20);
+    for (auto& a : last_arrival_)
+      if (a != kNeverArrived) a = a - shift < -(Step{1} << 30) ? kNeverArrived : static_cast<std::int32_t>(a - shift);
+    epoch_ += shift;
+  }
 
   static std::vector<double> decay_table(double tau_ms, double dt_ms) {
     std::vector<double> table;
@@ -88,6 +111,7 @@ class TraceStdp {
       if (value < 1e-12) break;
       table.push_back(value);
     }
+    table.push_back(0.0);  // every longer elapsed time reads this zero
     return table;
   }
   static double trace(const std::vector<double>& table, Step elapsed) {
@@ -96,7 +120,9 @@ class TraceStdp {
 
   Parameters p_;
   std::vector<double> pre_table_, post1_table_, post2_table_;
-  std::vector<Step> last_arrival_;   // per synapse
+  Step epoch_ = 0;
+  float w_min_ = 0.f, w_max_ = 1.f;
+  std::vector<std::int32_t> last_arrival_;  // per synapse, steps after epoch_
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
 };

@@ -1,0 +1,42 @@
+// One reference expert presented one real Nordland image (350 ms image + 150 ms rest, dt 0.1 ms)
+// on one core, with STDP on (training) and off (test). A synaptic event is one input spike
+// reaching one excitatory neuron (the 784 x 400 plastic projection); the recurrent E->I and I->E
+// deliveries are reported separately as recurrent_events.
+#include <benchmark/benchmark.h>
+
+#include "reference_expert_network.hpp"
+
+namespace {
+
+void present(benchmark::State& state, bool learning) {
+  using namespace neuroshard;
+  bench::ReferenceExpert expert;
+  const auto rates = bench::nordland_rates();
+  for (int warm = 0; warm < 3; ++warm) expert.present(rates, true);  // past the synchronous first image
+  const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
+  std::uint64_t spikes = 0;
+  for (auto _ : state) {
+    expert.counts.restart();
+    expert.present(rates, learning);
+    spikes += expert.counts.total();
+  }
+  const double n = static_cast<double>(state.iterations());
+  const double events = static_cast<double>(expert.plastic.events() - plastic0);
+  state.counters["events_per_presentation"] = events / n;
+  state.counters["recurrent_events"] = (expert.partition.synaptic_events() - all0 - events) / n;
+  state.counters["exc_spikes"] = spikes / n;
+  state.counters["events_per_s"] = benchmark::Counter(events, benchmark::Counter::kIsRate);
+  state.counters["ns_per_event"] =
+      benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * 5000.0 * n, benchmark::Counter::kIsRate);
+}
+
+void BM_TrainPresentation(benchmark::State& state) { present(state, true); }
+void BM_TestPresentation(benchmark::State& state) { present(state, false); }
+
+BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,62 @@
+#pragma once
+// The reference expert as benchmarks build it: real image rates, reference constants.
+#include <neuroshard/models/all.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <string>
+
+namespace neuroshard::bench {
+
+// Rates (pixel / 4 Hz) of a Nordland frame, grey and resized to 28x28 (no patch normalisation:
+// the benchmark needs a realistic spike load, not place-recognition accuracy).
+inline std::vector<float> nordland_rates(const std::string& name = "images-05000.png") {
+  const std::string path = std::string(NEUROSHARD_SHARED_DATA) + "/nordland/summer/" + name;
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (image.empty()) throw Error("cannot read benchmark image " + path);
+  cv::resize(image, image, {28, 28}, 0, 0, cv::INTER_LINEAR);
+  cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  std::vector<float> rates;
+  for (int i = 0; i < 784; ++i) rates.push_back(image.data[i] / 4.f);
+  return rates;
+}
+
+struct ReferenceExpert {
+  Partition partition;
+  Population<models::PoissonSource>& input;
+  Population<models::LifCondAdaptive>& exc;
+  Population<models::LifCond>& inh;
+  MatrixProjection<models::TraceStdp>& plastic;
+  SpikeCountMonitor& counts;
+
+  explicit ReferenceExpert(std::uint64_t seed = 1)
+      : partition({.dt_ms = 0.1, .seed = seed}),
+        input(partition.add_population<models::PoissonSource>("input", 784)),
+        exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
+        inh(partition.add_population<models::LifCond>("inh", 400)),
+        plastic(partition.connect(input, exc, "ge", dense_input(seed), models::TraceStdp{})),
+        counts(partition.monitor_spike_counts(exc)) {
+    partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
+    partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
+  }
+
+  static models::Dense dense_input(std::uint64_t seed) {
+    RandomStream rng(seed, {7});
+    Eigen::MatrixXf w(784, 400), d(784, 400);
+    for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = float(0.3 * (rng.uniform() + 0.01));
+    for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = float(10.0 * rng.uniform());
+    return {w, d};
+  }
+
+  // One presentation: normalise (when learning), 350 ms of image, 150 ms of rest.
+  void present(const std::vector<float>& rates, bool learning) {
+    partition.set_learning(learning);
+    if (learning) models::normalise_incoming(plastic.matrix(), 78.0);
+    input.state().set_rates(rates);
+    partition.run(350);
+    input.state().set_all(0.f);
+    partition.run(150);
+  }
+};
+
+}  // namespace neuroshard::bench
