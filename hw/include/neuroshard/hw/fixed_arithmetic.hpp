@@ -1,0 +1,57 @@
+#pragma once
+// The integer arithmetic of a Loihi-style compartment and synapse, as documented in
+// docs/hardware.md. Every function is exact two's-complement integer work: no floating point,
+// no undefined behaviour on overflow (wrapping goes through unsigned arithmetic).
+#include <cstdint>
+
+namespace neuroshard::hw::fixed {
+
+inline constexpr int kStateBits = 24;                                 // u and v
+inline constexpr std::int32_t kStateMax = (std::int32_t{1} << (kStateBits - 1)) - 1;
+inline constexpr int kDecayBits = 12;                                 // du, dv in 0 .. 4095
+inline constexpr std::int32_t kDecayUnity = std::int32_t{1} << kDecayBits;
+inline constexpr int kThresholdShift = 6;                             // threshold = mantissa << 6
+inline constexpr int kThresholdMantissaBits = 17;                     // unsigned
+inline constexpr std::int32_t kThresholdMantissaMax = (std::int32_t{1} << kThresholdMantissaBits) - 1;
+inline constexpr int kActivationShift = 6;                            // weight units -> u units
+inline constexpr int kBiasMantissaBits = 13;                          // signed
+inline constexpr std::int32_t kBiasMantissaMax = (std::int32_t{1} << (kBiasMantissaBits - 1)) - 1;
+inline constexpr int kBiasExponentMax = 7;
+inline constexpr int kWeightExponentMin = -7, kWeightExponentMax = 7;
+
+// x * (4096 - d) / 4096, truncated toward zero: sign(p) * (|p| >> 12). A negative value decays
+// toward zero exactly like a positive one (arithmetic >> alone would floor it away from zero).
+inline constexpr std::int32_t decay(std::int32_t x, std::int32_t d) {
+  const std::int64_t p = static_cast<std::int64_t>(x) * (kDecayUnity - d);
+  const std::int64_t toward_zero = p + ((p >> 63) & (kDecayUnity - 1));
+  return static_cast<std::int32_t>(toward_zero >> kDecayBits);
+}
+
+// Keeps the low `bits` bits of x as a two's-complement number (what a `bits`-wide register holds).
+inline constexpr std::int32_t wrap(std::int64_t x, int bits) {
+  const int unused = 64 - bits;
+  return static_cast<std::int32_t>(static_cast<std::int64_t>(static_cast<std::uint64_t>(x) << unused) >> unused);
+}
+
+// Clamps x to the symmetric range +-(2^(bits-1) - 1).
+inline constexpr std::int32_t saturate(std::int64_t x, int bits) {
+  const std::int64_t max = (std::int64_t{1} << (bits - 1)) - 1;
+  return static_cast<std::int32_t>(x > max ? max : x < -max ? -max : x);
+}
+
+// The contribution of one synapse to the dendritic accumulator, in u units:
+// mantissa * 2^(6 + exponent). Exponents -7 .. 7; at -7 the shift is one bit to the right and
+// truncates toward zero, per weight (the chip's order: scale each weight, then sum).
+inline constexpr std::int32_t scaled_weight(std::int32_t mantissa, int exponent) {
+  const int shift = kActivationShift + exponent;
+  if (shift >= 0) return static_cast<std::int32_t>(static_cast<std::int64_t>(mantissa) * (std::int64_t{1} << shift));
+  return mantissa >= 0 ? mantissa >> -shift : -((-mantissa) >> -shift);
+}
+
+// A bias of mantissa << exponent (exponent 0 .. 7), in u/v units.
+inline constexpr std::int32_t bias_value(std::int32_t mantissa, int exponent) { return mantissa * (1 << exponent); }
+
+// Threshold in v units from its 17-bit mantissa.
+inline constexpr std::int32_t threshold_value(std::int32_t mantissa) { return mantissa << kThresholdShift; }
+
+}  // namespace neuroshard::hw::fixed

@@ -1,0 +1,153 @@
+#pragma once
+// The bit-accurate integer compartment of a Loihi-style core (current-based LIF), a neuron model
+// of the engine. One step, exactly as in docs/hardware.md:
+//   a = dendritic sum of this step, wrapped to accumulator_bits
+//   u = wrap24(decay(u, du) + a)
+//   v = max(v_min, sat24(decay(v, dv) + u + bias))      unless refractory: v held (at 0)
+//   spike if v > threshold (and, with a hold-off, more than holdoff_steps since the last spike)
+//   on a spike: v = 0, held for refractory_steps steps
+// decay() truncates toward zero. Integer synapses (fixed_synapses.hpp) add straight into the
+// integer accumulator; the float port "a_in" accepts float projections too, truncated toward zero.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+
+namespace neuroshard::hw {
+
+struct FixedCompartment {
+  static constexpr std::string_view name = "compartment_fixed";
+  static constexpr std::array<std::string_view, 1> ports{"a_in"};
+  static constexpr std::array<std::string_view, 5> variables{"u", "v", "threshold", "refractory", "active"};
+
+  struct Parameters {
+    std::int32_t du = 0, dv = 0;                    // 12-bit decays, 0 .. 4095
+    std::vector<std::int32_t> threshold_mantissas{0};  // one for all neurons, or one per neuron (17 bit)
+    std::int32_t bias_mantissa = 0;                 // 13-bit signed
+    int bias_exponent = 0;                          // 0 .. 7
+    std::int32_t refractory_steps = 0;              // v held at 0 for this many steps after a spike
+    std::int32_t holdoff_steps = 0;                 // > 0: a spike needs more steps than this since the last one
+    std::int32_t v_min = -fixed::kStateMax;         // lower saturation of v
+    std::int32_t u_init = 0, v_init = 0;
+    int accumulator_bits = fixed::kStateBits;       // width of the per-step dendritic sum (with sign)
+  };
+
+  struct Constants {
+    std::int32_t du, dv, bias, refractory_steps, holdoff_steps, v_min;
+    int accumulator_bits;
+  };
+
+  struct State {
+    std::vector<std::int32_t> u, v, threshold;       // threshold in v units (mantissa << 6)
+    std::vector<std::int32_t> refractory_left, since_spike;
+    std::vector<std::int32_t> accumulator;           // integer synapses add here (u units)
+    std::vector<float> float_input;                  // float projections add here
+    std::vector<std::uint8_t> active;                // 1 if the last update had any work to do
+  };
+
+  static Constants derive(const Parameters& p, double) {
+    require_range("du", p.du, 0, fixed::kDecayUnity - 1);
+    require_range("dv", p.dv, 0, fixed::kDecayUnity - 1);
+    for (std::int32_t m : p.threshold_mantissas) require_range("threshold_mantissa", m, 0, fixed::kThresholdMantissaMax);
+    if (p.threshold_mantissas.empty()) fail_parameter("threshold_mantissas must hold one value or one per neuron, got none");
+    require_range("bias_mantissa", p.bias_mantissa, -fixed::kBiasMantissaMax - 1, fixed::kBiasMantissaMax);
+    require_range("bias_exponent", p.bias_exponent, 0, fixed::kBiasExponentMax);
+    require_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
+    require_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
+    require_range("v_min", p.v_min, -fixed::kStateMax, 0);
+    require_range("u_init", p.u_init, -fixed::kStateMax - 1, fixed::kStateMax);
+    require_range("v_init", p.v_init, -fixed::kStateMax, fixed::kStateMax);
+    require_range("accumulator_bits", p.accumulator_bits, 2, 32);
+    return {p.du, p.dv, fixed::bias_value(p.bias_mantissa, p.bias_exponent), p.refractory_steps, p.holdoff_steps,
+            p.v_min, p.accumulator_bits};
+  }
+
+  static State initial_state(const Parameters& p, std::size_t n) {
+    if (p.threshold_mantissas.size() != 1 && p.threshold_mantissas.size() != n)
+      fail_parameter("threshold_mantissas has {} values, expected 1 or {} (one per neuron)", p.threshold_mantissas.size(), n);
+    State s;
+    s.u.assign(n, p.u_init);
+    s.v.assign(n, std::max(p.v_init, p.v_min));
+    s.threshold.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      s.threshold[i] = fixed::threshold_value(p.threshold_mantissas[p.threshold_mantissas.size() == 1 ? 0 : i]);
+    s.refractory_left.assign(n, 0);
+    s.since_spike.assign(n, kLongAgo);
+    s.accumulator.assign(n, 0);
+    s.float_input.assign(n, 0.f);
+    s.active.assign(n, 0);
+    return s;
+  }
+
+  static void integrate(State& s, const Constants& c, const StepContext&) {
+    const std::size_t n = s.u.size();
+    std::int32_t* __restrict u = s.u.data();
+    std::int32_t* __restrict v = s.v.data();
+    std::int32_t* __restrict left = s.refractory_left.data();
+    std::int32_t* __restrict since = s.since_spike.data();
+    std::int32_t* __restrict acc = s.accumulator.data();
+    float* __restrict facc = s.float_input.data();
+    std::uint8_t* __restrict active = s.active.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const float f = std::clamp(facc[i], -1.0e9f, 1.0e9f);
+      const std::int32_t a = fixed::wrap(static_cast<std::int64_t>(acc[i]) + static_cast<std::int32_t>(f), c.accumulator_bits);
+      acc[i] = 0;
+      facc[i] = 0.f;
+      active[i] = static_cast<std::uint8_t>((a | u[i] | v[i] | c.bias) != 0);
+      const std::int32_t ui = fixed::wrap(static_cast<std::int64_t>(fixed::decay(u[i], c.du)) + a, fixed::kStateBits);
+      u[i] = ui;
+      const std::int64_t vn = static_cast<std::int64_t>(fixed::decay(v[i], c.dv)) + ui + c.bias;
+      const std::int32_t vi = std::max(fixed::saturate(vn, fixed::kStateBits), c.v_min);
+      const bool held = left[i] > 0;
+      v[i] = held ? v[i] : vi;
+      left[i] = held ? left[i] - 1 : 0;
+      since[i] += since[i] < kLongAgo ? 1 : 0;
+    }
+  }
+
+  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
+    const std::size_t n = s.v.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (s.v[i] > s.threshold[i] && s.refractory_left[i] == 0 && s.since_spike[i] > c.holdoff_steps)
+        spikes.push_back(static_cast<Index>(i));
+  }
+
+  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
+    for (Index i : spiked) {
+      s.v[i] = 0;
+      s.refractory_left[i] = c.refractory_steps;
+      s.since_spike[i] = 0;
+    }
+  }
+
+  static float* port(State& s, std::size_t) { return s.float_input.data(); }
+  // The integer dendritic accumulator, for integer synapses.
+  static std::int32_t* integer_port(State& s) { return s.accumulator.data(); }
+
+  static double read(const State& s, std::size_t variable, Index i) {
+    switch (variable) {
+      case 0: return s.u[i];
+      case 1: return s.v[i];
+      case 2: return s.threshold[i];
+      case 3: return s.refractory_left[i];
+      default: return s.active[i];
+    }
+  }
+
+ private:
+  static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
+
+  static void require_range(std::string_view field, std::int64_t value, std::int64_t lo, std::int64_t hi) {
+    if (value < lo || value > hi) fail_parameter("{} must be in {} .. {}, got {}", field, lo, hi, value);
+  }
+};
+
+static_assert(NeuronModel<FixedCompartment>);
+
+}  // namespace neuroshard::hw

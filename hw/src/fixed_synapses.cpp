@@ -1,0 +1,165 @@
+#include "neuroshard/hw/fixed_synapses.hpp"
+
+#include <vector>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/core/population.hpp"
+#include "neuroshard/core/synapse_matrix.hpp"
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+#include "neuroshard/hw/fixed_compartment.hpp"
+
+namespace neuroshard::hw {
+
+namespace {
+
+std::int32_t* accumulator_of(const ProjectionSite& site) {
+  auto* fixed = dynamic_cast<Population<FixedCompartment>*>(&site.target);
+  if (fixed == nullptr)
+    fail_parameter("projection {} -> {}: integer synapses need a '{}' target, but '{}' is '{}'", site.source.name(),
+                   site.target.name(), FixedCompartment::name, site.target.name(), site.target.model_name());
+  return FixedCompartment::integer_port(fixed->state());
+}
+
+void require_exponent(const ProjectionSite& site, int exponent) {
+  if (exponent < fixed::kWeightExponentMin || exponent > fixed::kWeightExponentMax)
+    fail_parameter("projection {} -> {}: weight exponent must be in {} .. {}, got {}", site.source.name(),
+                   site.target.name(), fixed::kWeightExponentMin, fixed::kWeightExponentMax, exponent);
+}
+
+void require_mantissa(const ProjectionSite& site, std::int64_t mantissa) {
+  if (mantissa < -256 || mantissa > 255)
+    fail_parameter("projection {} -> {}: weight mantissa must be in -256 .. 255 (8 bits and sign), got {}",
+                   site.source.name(), site.target.name(), mantissa);
+}
+
+std::uint16_t checked_delay(const ProjectionSite& site, std::int64_t steps) {
+  if (steps < 0 || steps > 0xFFFF)
+    fail_parameter("projection {} -> {}: delay must be in 0 .. 65535 steps, got {}", site.source.name(),
+                   site.target.name(), steps);
+  return static_cast<std::uint16_t>(steps);
+}
+
+// Wrapping add: the accumulator is a register, its overflow is defined (and wrapped again to the
+// compartment's accumulator width).
+inline void accumulate(std::int32_t& slot, std::int32_t w) {
+  slot = static_cast<std::int32_t>(static_cast<std::uint32_t>(slot) + static_cast<std::uint32_t>(w));
+}
+
+// Per-synapse integer weights and delays over the engine's delay-sorted synapse storage.
+class IntegerMatrixProjection final : public ProjectionBase {
+ public:
+  IntegerMatrixProjection(const ProjectionSite& site, SynapseMatrix matrix)
+      : ProjectionBase(site.source, site.target, site.port), matrix_(std::move(matrix)), accumulator_(accumulator_of(site)) {
+    // The matrix carries each synapse's scaled weight as a float, exactly (|w| < 2^24); keep it as an integer.
+    weights_.reserve(matrix_.size());
+    for (float w : matrix_.weights()) weights_.push_back(static_cast<std::int32_t>(w));
+  }
+
+  Step max_delay_steps() const override { return matrix_.max_delay_steps(); }
+  std::size_t synapse_count() const override { return matrix_.size(); }
+
+  void deliver_pre(const StepContext& ctx) override {
+    const Step max_delay = matrix_.max_delay_steps();
+    std::int32_t* __restrict acc = accumulator_;
+    const std::int32_t* __restrict weight = weights_.data();
+    const Index* __restrict target = matrix_.target_ids().data();
+    for (Step d = 0; d <= max_delay && d <= ctx.step; ++d) {
+      for (Index s : source_.history().at(ctx.step - d)) {
+        const std::uint32_t first = matrix_.group_begin(s, d), last = matrix_.group_end(s, d);
+        for (std::uint32_t k = first; k < last; ++k) accumulate(acc[target[k]], weight[k]);
+        events_ += last - first;
+      }
+    }
+  }
+
+ private:
+  SynapseMatrix matrix_;
+  std::vector<std::int32_t> weights_;
+  std::int32_t* accumulator_;
+};
+
+// One weight and one delay for every synapse; the pattern decides the targets.
+template <class Pattern>
+class IntegerUniformProjection final : public ProjectionBase {
+ public:
+  IntegerUniformProjection(const ProjectionSite& site, std::int32_t weight, Step delay)
+      : ProjectionBase(site.source, site.target, site.port), weight_(weight), delay_(delay), accumulator_(accumulator_of(site)) {}
+
+  Step max_delay_steps() const override { return delay_; }
+  std::size_t synapse_count() const override { return Pattern::synapses(source_.size()); }
+  void deliver_pre(const StepContext& ctx) override {
+    if (ctx.step < delay_) return;
+    for (Index s : source_.history().at(ctx.step - delay_)) events_ += Pattern::deliver(accumulator_, target_.size(), s, weight_);
+  }
+
+ private:
+  std::int32_t weight_;
+  Step delay_;
+  std::int32_t* accumulator_;
+};
+
+struct OneToOnePattern {
+  static std::size_t synapses(std::size_t n) { return n; }
+  static std::uint64_t deliver(std::int32_t* acc, std::size_t, Index s, std::int32_t w) {
+    accumulate(acc[s], w);
+    return 1;
+  }
+};
+
+struct AllButSelfPattern {
+  static std::size_t synapses(std::size_t n) { return n * (n - 1); }
+  static std::uint64_t deliver(std::int32_t* __restrict acc, std::size_t n, Index s, std::int32_t w) {
+    for (std::size_t j = 0; j < s; ++j) accumulate(acc[j], w);
+    for (std::size_t j = s + 1; j < n; ++j) accumulate(acc[j], w);
+    return n - 1;
+  }
+};
+
+void require_same_size(const char* pattern, const ProjectionSite& site) {
+  if (site.source.size() != site.target.size())
+    fail_parameter("projection {} -> {}: {} needs populations of equal size, got {} and {}", site.source.name(),
+                   site.target.name(), pattern, site.source.size(), site.target.size());
+}
+
+}  // namespace
+
+std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) const {
+  require_exponent(site, exponent);
+  const auto sources = static_cast<Eigen::Index>(site.source.size()), targets = static_cast<Eigen::Index>(site.target.size());
+  if (mantissas.rows() != sources || mantissas.cols() != targets)
+    fail_parameter("projection {} -> {}: mantissas is {}x{}, expected {}x{} (source size x target size)",
+                   site.source.name(), site.target.name(), mantissas.rows(), mantissas.cols(), sources, targets);
+  const bool per_synapse = delay_steps.size() > 0;
+  if (per_synapse && (delay_steps.rows() != sources || delay_steps.cols() != targets))
+    fail_parameter("projection {} -> {}: delay_steps is {}x{}, expected {}x{}", site.source.name(), site.target.name(),
+                   delay_steps.rows(), delay_steps.cols(), sources, targets);
+  const std::uint16_t uniform = checked_delay(site, uniform_delay_steps);
+  std::vector<Synapse> synapses;
+  synapses.reserve(static_cast<std::size_t>(mantissas.size()));
+  for (Eigen::Index i = 0; i < sources; ++i)
+    for (Eigen::Index j = 0; j < targets; ++j) {
+      require_mantissa(site, mantissas(i, j));
+      synapses.push_back({static_cast<Index>(i), static_cast<Index>(j),
+                          static_cast<float>(fixed::scaled_weight(mantissas(i, j), exponent)),
+                          per_synapse ? checked_delay(site, delay_steps(i, j)) : uniform});
+    }
+  return std::make_unique<IntegerMatrixProjection>(site, SynapseMatrix(site.source.size(), site.target.size(), synapses));
+}
+
+std::unique_ptr<ProjectionBase> FixedOneToOne::build(const ProjectionSite& site) const {
+  require_same_size("one-to-one", site);
+  require_exponent(site, exponent);
+  require_mantissa(site, mantissa);
+  return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, fixed::scaled_weight(mantissa, exponent),
+                                                                      checked_delay(site, delay_steps));
+}
+
+std::unique_ptr<ProjectionBase> FixedAllToAllButSelf::build(const ProjectionSite& site) const {
+  require_same_size("all-to-all-but-self", site);
+  require_exponent(site, exponent);
+  require_mantissa(site, mantissa);
+  return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, fixed::scaled_weight(mantissa, exponent),
+                                                                        checked_delay(site, delay_steps));
+}
+
+}  // namespace neuroshard::hw

@@ -1,0 +1,366 @@
+#include "neuroshard/hw/quantiser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+#include "neuroshard/hw/threshold_clustering.hpp"
+
+namespace neuroshard::hw {
+
+namespace {
+
+constexpr std::int32_t kMantissaMagnitude = 255;
+constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights
+
+std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
+
+struct ScaleLimit {
+  const char* what;
+  double scale;
+};
+
+// The largest v-units-per-mV that keeps every quantity of a population inside its field.
+double choose_scale(std::vector<ScaleLimit> limits, double v_min_mv, bool v_min_power_of_two, std::string& reason) {
+  double scale = std::numeric_limits<double>::infinity();
+  for (const auto& l : limits)
+    if (std::isfinite(l.scale) && l.scale > 0 && l.scale < scale) {
+      scale = l.scale;
+      reason = l.what;
+    }
+  if (!std::isfinite(scale)) {
+    scale = 1.0;
+    reason = "nothing constrains the scale";
+  }
+  if (v_min_power_of_two && std::isfinite(v_min_mv) && v_min_mv < 0) {
+    const int k = std::min(fixed::kStateBits - 1, int(std::floor(std::log2(-v_min_mv * scale + 1.0) + 1e-12)));
+    scale = (std::ldexp(1.0, k) - 1.0) / -v_min_mv;
+    reason += fmt::format(", lowered so that v_min is -(2^{} - 1)", k);
+  }
+  return scale;
+}
+
+double safe_ratio(double limit, double magnitude) {
+  return magnitude > 0 ? limit / magnitude : std::numeric_limits<double>::infinity();
+}
+
+struct QuantisedGroup {
+  std::vector<std::int32_t> mantissas;
+  int exponent = 0;
+  GroupQuantisation report;
+};
+
+// One synapse group's weights (in u units) -> mantissas sharing one exponent.
+QuantisedGroup quantise_group(std::string name, std::span<const double> units, double scale_per_mv, int weight_bits,
+                              WeightRounding rounding) {
+  QuantisedGroup g;
+  GroupQuantisation& r = g.report;
+  r.name = std::move(name);
+  r.weight_bits = weight_bits;
+  double max_abs = 0;
+  bool positive = false, negative = false;
+  for (double x : units) {
+    max_abs = std::max(max_abs, std::abs(x));
+    positive |= x > 0;
+    negative |= x < 0;
+  }
+  const bool mixed = positive && negative;
+  r.sign_mode = mixed ? "mixed" : negative ? "inhibitory" : "excitatory";
+  const int dropped = 8 - weight_bits + (mixed ? 1 : 0);
+  const std::int32_t step = std::int32_t{1} << std::max(0, dropped);
+  const std::int32_t max_mantissa = (kMantissaMagnitude / step) * step;
+
+  int e = kLowestUsefulExponent;
+  const auto mantissa_of = [&](double x, int exponent) {
+    return std::int32_t(round_weight(x / std::ldexp(1.0, fixed::kActivationShift + exponent) / step, rounding)) * step;
+  };
+  while (e < fixed::kWeightExponentMax && std::abs(mantissa_of(max_abs, e)) > max_mantissa) ++e;
+  g.exponent = r.exponent = e;
+  r.unit_mv_per_step = std::ldexp(1.0, fixed::kActivationShift + e) / scale_per_mv;
+
+  double sum_sq_error = 0, sum_sq = 0;
+  g.mantissas.reserve(units.size());
+  for (double x : units) {
+    std::int32_t m = mantissa_of(x, e);
+    if (std::abs(m) > max_mantissa) {
+      m = m > 0 ? max_mantissa : -max_mantissa;
+      ++r.clipped;
+    }
+    if (m == 0 && x != 0) ++r.zeroed;
+    g.mantissas.push_back(m);
+    const double error = (fixed::scaled_weight(m, e) - x) / scale_per_mv;
+    r.max_abs_error_mv_per_step = std::max(r.max_abs_error_mv_per_step, std::abs(error));
+    sum_sq_error += error * error;
+    sum_sq += (x / scale_per_mv) * (x / scale_per_mv);
+  }
+  r.relative_rms_error = sum_sq > 0 ? std::sqrt(sum_sq_error / sum_sq) : 0.0;
+  return g;
+}
+
+void quantise_decays(double du, double dv, FixedCompartment::Parameters& p, PopulationQuantisation& r) {
+  const auto decay = [](double d) { return std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1); };
+  p.du = r.du = decay(du);
+  p.dv = r.dv = decay(dv);
+  r.du_relative_error = du > 0 ? (p.du / double(fixed::kDecayUnity) - du) / du : 0.0;
+  r.dv_relative_error = dv > 0 ? (p.dv / double(fixed::kDecayUnity) - dv) / dv : 0.0;
+}
+
+void quantise_bias(double bias_mv, double scale, FixedCompartment::Parameters& p, PopulationQuantisation& r) {
+  const double units = bias_mv * scale;
+  int e = 0;
+  while (e < fixed::kBiasExponentMax && std::abs(round_nearest(units / std::ldexp(1.0, e))) > fixed::kBiasMantissaMax) ++e;
+  const std::int32_t m = std::clamp(round_nearest(units / std::ldexp(1.0, e)), -fixed::kBiasMantissaMax, fixed::kBiasMantissaMax);
+  p.bias_mantissa = r.bias_mantissa = m;
+  p.bias_exponent = r.bias_exponent = e;
+  r.bias_error_mv = fixed::bias_value(m, e) / scale - bias_mv;
+}
+
+void quantise_floor(double v_min_mv, double v_init_mv, double scale, bool power_of_two, FixedCompartment::Parameters& p,
+                    PopulationQuantisation& r) {
+  if (std::isfinite(v_min_mv)) {
+    const double units = v_min_mv * scale;
+    if (power_of_two) {
+      const int k = std::min(fixed::kStateBits - 1, int(std::floor(std::log2(-units + 1.0) + 1e-9)));
+      p.v_min = -((std::int32_t{1} << k) - 1);
+    } else {
+      p.v_min = std::max(round_nearest(units), -fixed::kStateMax);
+    }
+  } else {
+    p.v_min = -fixed::kStateMax;
+  }
+  r.v_min = p.v_min;
+  r.v_min_mv = p.v_min / scale;
+  p.v_init = std::clamp(round_nearest(v_init_mv * scale), p.v_min, fixed::kStateMax);
+}
+
+// Threshold mantissas, then the per-core configuration limit.
+void quantise_thresholds(const std::vector<double>& thresholds_mv, double scale, const ResourceProfile& profile,
+                         ThresholdPolicy policy, std::span<const std::int32_t> core_of, FixedCompartment::Parameters& p,
+                         PopulationQuantisation& r) {
+  std::vector<std::int32_t> mantissas;
+  for (double t : thresholds_mv)
+    mantissas.push_back(std::clamp(round_nearest(t * scale / (1 << fixed::kThresholdShift)), 0, fixed::kThresholdMantissaMax));
+  ThresholdQuantisation& q = r.thresholds;
+  q.distinct_float = distinct_count(mantissas);
+  q.configurations_per_core = profile.core.threshold_configurations;
+
+  std::map<std::int32_t, std::vector<std::size_t>> members;  // core -> neurons
+  for (std::size_t i = 0; i < mantissas.size(); ++i)
+    members[core_of.empty() || mantissas.size() == 1 ? 0 : core_of[i]].push_back(i);
+  const auto limit = static_cast<std::size_t>(profile.core.threshold_configurations);
+  std::size_t clustered_cores = 0;
+  for (auto& [core, neurons] : members) {
+    std::vector<std::int32_t> values;
+    for (std::size_t i : neurons) values.push_back(mantissas[i]);
+    const std::size_t distinct = distinct_count(values);
+    q.max_distinct_per_core = std::max(q.max_distinct_per_core, distinct);
+    if (limit == 0 || distinct <= limit) continue;
+    if (policy == ThresholdPolicy::SplitCores)
+      fail_parameter("population '{}': core {} holds {} distinct thresholds but has {} threshold configurations; "
+                     "allocate with the threshold split, or quantise with ThresholdPolicy::Cluster",
+                     r.name, core, distinct, limit);
+    const auto levels = cluster_levels(values, limit);
+    for (std::size_t n = 0; n < neurons.size(); ++n) mantissas[neurons[n]] = levels[n];
+    ++clustered_cores;
+  }
+  q.representable = clustered_cores == 0;
+  if (!q.representable)
+    q.fallback = fmt::format("{} of {} cores hold more than {} distinct thresholds (up to {}): each such core's thresholds "
+                             "were replaced by its {} best levels (optimal 1-D k-means)",
+                             clustered_cores, members.size(), limit, q.max_distinct_per_core, limit);
+  q.distinct_fixed = distinct_count(mantissas);
+  double sum = 0;
+  for (std::size_t i = 0; i < mantissas.size(); ++i) {
+    const double error = std::abs(fixed::threshold_value(mantissas[i]) / scale - thresholds_mv[i]);
+    q.max_abs_error_mv = std::max(q.max_abs_error_mv, error);
+    sum += error;
+  }
+  q.mean_abs_error_mv = sum / double(mantissas.size());
+  p.threshold_mantissas = std::move(mantissas);
+}
+
+std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int exponent, std::size_t rows, std::size_t cols) {
+  std::int64_t worst = 0;
+  for (std::size_t j = 0; j < cols; ++j) {
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < rows; ++i) sum += std::abs(fixed::scaled_weight(mantissas[i * cols + j], exponent));
+    worst = std::max(worst, sum);
+  }
+  return worst;
+}
+
+}  // namespace
+
+std::int64_t round_weight(double x, WeightRounding rounding) {
+  switch (rounding) {
+    case WeightRounding::Floor: return static_cast<std::int64_t>(std::floor(x));
+    case WeightRounding::TowardZero: return static_cast<std::int64_t>(std::trunc(x));
+    case WeightRounding::Nearest: break;
+  }
+  return std::llround(x);
+}
+
+FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, const QuantiserOptions& o,
+                     std::span<const std::int32_t> excitatory_core) {
+  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
+    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
+                   o.weight_bits);
+  if (!excitatory_core.empty() && excitatory_core.size() != c.excitatory_size())
+    fail_parameter("excitatory_core has {} entries, expected {} (one per excitatory neuron)", excitatory_core.size(),
+                   c.excitatory_size());
+  FixedExpert f;
+  f.name = c.name;
+  f.dt_ms = c.dt_ms;
+  QuantisationReport& report = f.report;
+  report.options = o;
+  report.accumulator_limit = (std::int64_t{1} << (profile.neurons.dendritic_accumulator_bits - 1)) - 1;
+  const double weight_field = std::min<double>(double(report.accumulator_limit),
+                                               kMantissaMagnitude * std::ldexp(1.0, fixed::kActivationShift + fixed::kWeightExponentMax));
+  const bool pow2 = profile.neurons.v_min_power_of_two;
+
+  const auto& ce = c.excitatory;
+  const auto& ci = c.inhibitory;
+  double max_input = 0;
+  for (Eigen::Index k = 0; k < c.input_weights.size(); ++k) max_input = std::max(max_input, std::abs(double(c.input_weights.data()[k])));
+  const double max_exc_in = std::max(max_input, double(std::abs(c.inhibitory_to_excitatory)));
+  const double max_threshold_e = *std::max_element(ce.thresholds.begin(), ce.thresholds.end());
+  const double max_threshold_i = *std::max_element(ci.thresholds.begin(), ci.thresholds.end());
+  const double threshold_field = double(fixed::kThresholdMantissaMax) * (1 << fixed::kThresholdShift);
+  const double bias_field = fixed::kBiasMantissaMax * std::ldexp(1.0, fixed::kBiasExponentMax);
+
+  PopulationQuantisation pe, pi;
+  pe.name = "excitatory";
+  pi.name = "inhibitory";
+  pe.scale_per_mv = choose_scale({{"the largest threshold", safe_ratio(threshold_field, max_threshold_e)},
+                                  {"v_min", safe_ratio(fixed::kStateMax, std::abs(ce.v_min))},
+                                  {"v_init", safe_ratio(fixed::kStateMax, std::abs(ce.v_init))},
+                                  {"the bias", safe_ratio(bias_field, std::abs(ce.bias))},
+                                  {"the largest weight", safe_ratio(weight_field, max_exc_in)}},
+                                 ce.v_min, pow2, pe.scale_reason);
+  pi.scale_per_mv = choose_scale({{"the largest threshold", safe_ratio(threshold_field, max_threshold_i)},
+                                  {"v_min", safe_ratio(fixed::kStateMax, std::abs(ci.v_min))},
+                                  {"v_init", safe_ratio(fixed::kStateMax, std::abs(ci.v_init))},
+                                  {"the bias", safe_ratio(bias_field, std::abs(ci.bias))},
+                                  {"the largest weight", safe_ratio(weight_field, std::abs(c.excitatory_to_inhibitory))}},
+                                 ci.v_min, pow2, pi.scale_reason);
+
+  const auto population = [&](const CurrentCompartment::Parameters& src, PopulationQuantisation& r,
+                              FixedCompartment::Parameters& p, std::span<const std::int32_t> cores) {
+    quantise_decays(src.du, src.dv, p, r);
+    quantise_bias(src.bias, r.scale_per_mv, p, r);
+    quantise_floor(src.v_min, src.v_init, r.scale_per_mv, pow2, p, r);
+    quantise_thresholds(src.thresholds, r.scale_per_mv, profile, o.thresholds, cores, p, r);
+    p.refractory_steps = src.refractory_steps;
+    p.holdoff_steps = src.holdoff_steps;
+    p.accumulator_bits = int(profile.neurons.dendritic_accumulator_bits);
+    if (src.holdoff_steps > 0 && !profile.neurons.programmable_neurons)
+      fail_parameter("population '{}': a hold-off needs programmable neurons, profile '{}' has none", r.name, profile.name);
+    if (src.refractory_steps > profile.neurons.max_refractory_steps)
+      fail_parameter("population '{}': refractory hold of {} steps exceeds the profile's {}", r.name,
+                     src.refractory_steps, profile.neurons.max_refractory_steps);
+  };
+  population(ce, pe, f.excitatory, excitatory_core);
+  population(ci, pi, f.inhibitory, {});
+
+  // Synapse groups, each in its target's scale.
+  const std::size_t rows = c.inputs(), cols = c.excitatory_size();
+  std::vector<double> units(rows * cols);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      units[i * cols + j] = double(c.input_weights(Eigen::Index(i), Eigen::Index(j))) * pe.scale_per_mv;
+  auto input = quantise_group("input -> excitatory", units, pe.scale_per_mv, o.weight_bits, o.rounding);
+  input.report.worst_case_step_input = column_worst_case(input.mantissas, input.exponent, rows, cols);
+  f.input.mantissas.resize(Eigen::Index(rows), Eigen::Index(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j) f.input.mantissas(Eigen::Index(i), Eigen::Index(j)) = input.mantissas[i * cols + j];
+  f.input.exponent = input.exponent;
+  f.input.delay_steps = c.input_delay_steps;
+  for (Eigen::Index k = 0; k < f.input.delay_steps.size(); ++k)
+    if (f.input.delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)
+      fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", f.input.delay_steps.data()[k],
+                     profile.neurons.max_axon_delay_steps);
+
+  const double ei_units = double(c.excitatory_to_inhibitory) * pi.scale_per_mv;
+  auto ei = quantise_group("excitatory -> inhibitory", std::span<const double>(&ei_units, 1), pi.scale_per_mv,
+                           o.weight_bits, o.rounding);
+  ei.report.worst_case_step_input = std::abs(fixed::scaled_weight(ei.mantissas[0], ei.exponent));
+  f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
+
+  const double ie_units = double(c.inhibitory_to_excitatory) * pe.scale_per_mv;
+  auto ie = quantise_group("inhibitory -> excitatory", std::span<const double>(&ie_units, 1), pe.scale_per_mv,
+                           o.weight_bits, o.rounding);
+  ie.report.worst_case_step_input =
+      std::int64_t(cols - 1) * std::abs(fixed::scaled_weight(ie.mantissas[0], ie.exponent));
+  f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
+
+  for (auto* g : {&input, &ei, &ie}) {
+    if (g->report.worst_case_step_input > report.accumulator_limit) {
+      const std::int64_t largest = std::max<std::int64_t>(1, std::abs(fixed::scaled_weight(
+          *std::max_element(g->mantissas.begin(), g->mantissas.end(), [](auto a, auto b) { return std::abs(a) < std::abs(b); }),
+          g->exponent)));
+      report.notes.push_back(fmt::format("{}: if every source fired in one step the input ({} units) would wrap the "
+                                         "{}-bit accumulator; it cannot wrap with fewer than {} of the largest weight "
+                                         "arriving together", g->report.name, g->report.worst_case_step_input,
+                                         profile.neurons.dendritic_accumulator_bits, report.accumulator_limit / largest + 1));
+    }
+    if (g->report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g->report.name, g->report.clipped));
+    report.groups.push_back(g->report);
+  }
+  report.populations = {pe, pi};
+  return f;
+}
+
+nlohmann::json QuantisationReport::to_json() const {
+  using nlohmann::json;
+  json populations_json = json::array(), groups_json = json::array();
+  for (const auto& p : populations) {
+    const auto& t = p.thresholds;
+    populations_json.push_back(
+        {{"name", p.name},
+         {"scale_per_mv", p.scale_per_mv},
+         {"scale_reason", p.scale_reason},
+         {"du", p.du},
+         {"dv", p.dv},
+         {"du_relative_error", p.du_relative_error},
+         {"dv_relative_error", p.dv_relative_error},
+         {"bias_mantissa", p.bias_mantissa},
+         {"bias_exponent", p.bias_exponent},
+         {"bias_error_mv", p.bias_error_mv},
+         {"v_min", p.v_min},
+         {"v_min_mv", p.v_min_mv},
+         {"thresholds",
+          {{"distinct_float", t.distinct_float},
+           {"distinct_fixed", t.distinct_fixed},
+           {"max_distinct_per_core", t.max_distinct_per_core},
+           {"configurations_per_core", t.configurations_per_core},
+           {"representable", t.representable},
+           {"fallback", t.fallback},
+           {"max_abs_error_mv", t.max_abs_error_mv},
+           {"mean_abs_error_mv", t.mean_abs_error_mv}}}});
+  }
+  for (const auto& g : groups)
+    groups_json.push_back({{"name", g.name},
+                           {"exponent", g.exponent},
+                           {"weight_bits", g.weight_bits},
+                           {"sign_mode", g.sign_mode},
+                           {"unit_mv_per_step", g.unit_mv_per_step},
+                           {"max_abs_error_mv_per_step", g.max_abs_error_mv_per_step},
+                           {"relative_rms_error", g.relative_rms_error},
+                           {"zeroed", g.zeroed},
+                           {"clipped", g.clipped},
+                           {"worst_case_step_input", g.worst_case_step_input}});
+  const char* rounding = options.rounding == WeightRounding::Nearest ? "nearest"
+                         : options.rounding == WeightRounding::Floor ? "floor" : "toward_zero";
+  return {{"weight_bits", options.weight_bits},
+          {"weight_rounding", rounding},
+          {"threshold_policy", options.thresholds == ThresholdPolicy::Cluster ? "cluster" : "split_cores"},
+          {"accumulator_limit", accumulator_limit},
+          {"populations", populations_json},
+          {"groups", groups_json},
+          {"notes", notes}};
+}
+
+}  // namespace neuroshard::hw
