@@ -45,30 +45,42 @@ inline void accumulate(std::int32_t& slot, std::int32_t w) {
   slot = static_cast<std::int32_t>(static_cast<std::uint32_t>(slot) + static_cast<std::uint32_t>(w));
 }
 
-// Per-synapse integer weights and delays over the engine's delay-sorted synapse storage.
+// Per-synapse integer weights and delays. Weights cannot change, so a spike's whole row is
+// scattered when it is emitted into a ring of future per-step input sums (slot = arrival step);
+// each step, the slot that arrives now is added to the compartments' accumulators.
 class IntegerMatrixProjection final : public ProjectionBase {
  public:
-  IntegerMatrixProjection(const ProjectionSite& site, SynapseMatrix matrix)
-      : ProjectionBase(site.source, site.target, site.port), matrix_(std::move(matrix)), accumulator_(accumulator_of(site)) {
+  IntegerMatrixProjection(const ProjectionSite& site, std::int32_t* accumulator, SynapseMatrix matrix)
+      : ProjectionBase(site.source, site.target, site.port), matrix_(std::move(matrix)), accumulator_(accumulator) {
     // The matrix carries each synapse's scaled weight as a float, exactly (|w| < 2^24); keep it as an integer.
     weights_.reserve(matrix_.size());
     for (float w : matrix_.weights()) weights_.push_back(static_cast<std::int32_t>(w));
+    std::size_t slots = 1;
+    while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
+    ring_.assign(slots * matrix_.targets(), 0);
+    ring_mask_ = slots - 1;
   }
 
   Step max_delay_steps() const override { return matrix_.max_delay_steps(); }
   std::size_t synapse_count() const override { return matrix_.size(); }
 
   void deliver_pre(const StepContext& ctx) override {
-    const Step max_delay = matrix_.max_delay_steps();
-    std::int32_t* __restrict acc = accumulator_;
+    const std::size_t n = matrix_.targets();
+    std::int32_t* __restrict ring = ring_.data();
     const std::int32_t* __restrict weight = weights_.data();
     const Index* __restrict target = matrix_.target_ids().data();
-    for (Step d = 0; d <= max_delay && d <= ctx.step; ++d) {
-      for (Index s : source_.history().at(ctx.step - d)) {
-        const std::uint32_t first = matrix_.group_begin(s, d), last = matrix_.group_end(s, d);
-        for (std::uint32_t k = first; k < last; ++k) accumulate(acc[target[k]], weight[k]);
-        events_ += last - first;
-      }
+    const std::uint16_t* __restrict delay = matrix_.delays().data();
+    for (Index s : source_.spikes()) {
+      const std::uint32_t first = matrix_.row_begin(s), last = matrix_.row_end(s);
+      for (std::uint32_t k = first; k < last; ++k)
+        accumulate(ring[(static_cast<std::size_t>(ctx.step + delay[k]) & ring_mask_) * n + target[k]], weight[k]);
+      events_ += last - first;
+    }
+    std::int32_t* __restrict now = ring + (static_cast<std::size_t>(ctx.step) & ring_mask_) * n;
+    std::int32_t* __restrict acc = accumulator_;
+    for (std::size_t j = 0; j < n; ++j) {
+      accumulate(acc[j], now[j]);
+      now[j] = 0;
     }
   }
 
@@ -76,14 +88,16 @@ class IntegerMatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   std::vector<std::int32_t> weights_;
   std::int32_t* accumulator_;
+  std::vector<std::int32_t> ring_;  // (power-of-two slots) x targets
+  std::size_t ring_mask_ = 0;
 };
 
 // One weight and one delay for every synapse; the pattern decides the targets.
 template <class Pattern>
 class IntegerUniformProjection final : public ProjectionBase {
  public:
-  IntegerUniformProjection(const ProjectionSite& site, std::int32_t weight, Step delay)
-      : ProjectionBase(site.source, site.target, site.port), weight_(weight), delay_(delay), accumulator_(accumulator_of(site)) {}
+  IntegerUniformProjection(const ProjectionSite& site, std::int32_t* accumulator, std::int32_t weight, Step delay)
+      : ProjectionBase(site.source, site.target, site.port), weight_(weight), delay_(delay), accumulator_(accumulator) {}
 
   Step max_delay_steps() const override { return delay_; }
   std::size_t synapse_count() const override { return Pattern::synapses(source_.size()); }
@@ -124,6 +138,7 @@ void require_same_size(const char* pattern, const ProjectionSite& site) {
 }  // namespace
 
 std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) const {
+  std::int32_t* accumulator = accumulator_of(site);
   require_exponent(site, exponent);
   const auto sources = static_cast<Eigen::Index>(site.source.size()), targets = static_cast<Eigen::Index>(site.target.size());
   if (mantissas.rows() != sources || mantissas.cols() != targets)
@@ -143,22 +158,25 @@ std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) co
                           static_cast<float>(fixed::scaled_weight(mantissas(i, j), exponent)),
                           per_synapse ? checked_delay(site, delay_steps(i, j)) : uniform});
     }
-  return std::make_unique<IntegerMatrixProjection>(site, SynapseMatrix(site.source.size(), site.target.size(), synapses));
+  return std::make_unique<IntegerMatrixProjection>(site, accumulator,
+                                                   SynapseMatrix(site.source.size(), site.target.size(), synapses));
 }
 
 std::unique_ptr<ProjectionBase> FixedOneToOne::build(const ProjectionSite& site) const {
+  std::int32_t* accumulator = accumulator_of(site);
   require_same_size("one-to-one", site);
   require_exponent(site, exponent);
   require_mantissa(site, mantissa);
-  return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, fixed::scaled_weight(mantissa, exponent),
+  return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),
                                                                       checked_delay(site, delay_steps));
 }
 
 std::unique_ptr<ProjectionBase> FixedAllToAllButSelf::build(const ProjectionSite& site) const {
+  std::int32_t* accumulator = accumulator_of(site);
   require_same_size("all-to-all-but-self", site);
   require_exponent(site, exponent);
   require_mantissa(site, mantissa);
-  return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, fixed::scaled_weight(mantissa, exponent),
+  return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),
                                                                         checked_delay(site, delay_steps));
 }
 

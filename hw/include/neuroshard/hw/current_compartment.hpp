@@ -17,6 +17,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/core/spike_collection.hpp"
 
 namespace neuroshard::hw {
 
@@ -91,10 +92,14 @@ struct CurrentCompartment {
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    const std::size_t n = s.v.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (s.v[i] > s.threshold[i] && s.refractory_left[i] == 0 && s.since_spike[i] > c.holdoff_steps)
-        spikes.push_back(static_cast<Index>(i));
+    const float* __restrict v = s.v.data();
+    const float* __restrict threshold = s.threshold.data();
+    const std::int32_t* __restrict left = s.refractory_left.data();
+    const std::int32_t* __restrict since = s.since_spike.data();
+    collect_spikes(
+        s.v.size(),
+        [&](std::size_t i) { return (v[i] > threshold[i]) & (left[i] == 0) & (since[i] > c.holdoff_steps); },
+        spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
