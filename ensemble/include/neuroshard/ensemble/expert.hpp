@@ -1,0 +1,71 @@
+#pragma once
+// One expert module: a partition holding 784 Poisson inputs -> excitatory (dense, plastic, per-
+// synapse delays) <-> inhibitory, as in the reference. The trained state that outlives a
+// network (weights, delays, theta, assignment) is an ExpertModel; an ExpertNetwork runs one.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "neuroshard/core/partition.hpp"
+#include "neuroshard/ensemble/expert_config.hpp"
+#include "neuroshard/ensemble/preprocess.hpp"
+#include "neuroshard/models/all.hpp"
+
+namespace neuroshard::ensemble {
+
+inline constexpr std::int32_t kUnassigned = -1;
+
+// What a trained expert is. Places are global indices into the protocol's place list.
+struct ExpertModel {
+  std::size_t block = 0;        // the expert's index in its ensemble (also its random-stream key)
+  std::size_t first_place = 0;  // covers places [first_place, first_place + places)
+  std::size_t places = 0;
+  std::uint64_t seed = 0;
+  std::uint64_t config_hash = 0;
+  Eigen::MatrixXf weights;    // inputs x excitatory
+  Eigen::MatrixXf delays_ms;  // inputs x excitatory
+  std::vector<float> theta_mv;            // per excitatory neuron
+  std::vector<std::int32_t> assignment;   // per excitatory neuron: place offset in the block, or kUnassigned
+};
+
+// Random initial weights and delays, drawn from a stream keyed by (seed, block): the same expert
+// gets the same start on any thread, process or machine.
+ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::size_t block, std::size_t first_place,
+                           std::size_t places);
+
+// The random-stream key of one pass of one expert (training, record, query), so that passes are
+// independent and reproducible.
+enum class Pass : std::uint64_t { Train = 1, Record = 2, Query = 3 };
+
+class ExpertNetwork {
+ public:
+  // A fresh network (initial membrane state) with the model's weights and theta.
+  ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass);
+
+  // One presentation: with learning, the input weights are first normalised; the image drives
+  // the inputs for stimulus_ms, then rest_ms of silence. Returns the excitatory spike counts of
+  // the whole presentation (stimulus and the rest after it).
+  std::span<const std::uint32_t> present(const PlaceImage& image, bool learning);
+  void rest(double duration_ms, bool learning);
+
+  // Current learned state.
+  Eigen::MatrixXf weights() const;
+  std::vector<float> theta_mv() const;
+  void normalise_weights();
+
+  std::uint64_t synaptic_events() const { return plastic_->events(); }
+  const Partition& partition() const { return *partition_; }
+
+ private:
+  const ExpertConfig& config_;
+  std::unique_ptr<Partition> partition_;
+  Population<models::PoissonSource>* input_;
+  Population<models::LifCondAdaptive>* exc_;
+  MatrixProjection<models::TraceStdp>* plastic_;
+  SpikeCountMonitor* counts_;
+  std::vector<float> rates_;
+};
+
+}  // namespace neuroshard::ensemble

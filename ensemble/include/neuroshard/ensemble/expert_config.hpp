@@ -1,0 +1,53 @@
+#pragma once
+// Everything that defines one expert module: its network, its training schedule and the named
+// variants that depart from the reference. Every expert of an ensemble shares one ExpertConfig;
+// its hash is stored with every trained expert so that a model never meets the wrong config.
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "neuroshard/models/lif_cond.hpp"
+#include "neuroshard/models/lif_cond_adaptive.hpp"
+#include "neuroshard/models/trace_stdp.hpp"
+
+namespace neuroshard::ensemble {
+
+// What each neuron's threshold offset is while the expert answers queries.
+enum class ThetaAtTest {
+  Learned,  // the reference: every neuron keeps its own learned theta
+  Mean,     // every neuron gets the expert's mean theta (removes the low-theta "hub" neurons)
+};
+
+struct ExpertConfig {
+  std::size_t inputs = 784;
+  std::size_t excitatory = 400;  // and as many inhibitory neurons
+  double dt_ms = 0.1;
+  models::LifCondAdaptive::Parameters exc{};
+  models::LifCond::Parameters inh{};
+  models::TraceStdp::Parameters stdp{};
+  float w_exc_to_inh = 10.4f;
+  float w_inh_to_exc = 17.0f;
+  double initial_weight_scale = 0.3;  // w0 = scale * (U[0,1) + 0.01)
+  double max_delay_ms = 10.0;         // input delays U[0, max)
+
+  // Schedule of one presentation and of training.
+  double stimulus_ms = 350;
+  double rest_ms = 150;
+  double initial_rest_ms = 500;
+  double intensity = 4.0;  // rate = pixel / intensity Hz
+  int epochs = 60;
+  int assignment_epochs = 5;
+  double normalisation_total = 78.0;
+
+  // Variants (defaults reproduce the reference implementation).
+  bool renormalise_after_training = false;  // rescale each neuron's input weights to the total once more
+  ThetaAtTest theta_at_test = ThetaAtTest::Learned;
+
+  // Stable hash of every field above (FNV-1a over a canonical text form).
+  std::uint64_t hash() const;
+  std::string describe() const;  // the canonical text form
+};
+
+std::string_view to_string(ThetaAtTest value);
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,69 @@
+#pragma once
+// The place-recognition protocol as stages that each read and write files in one output folder,
+// so that every stage can run alone and an interrupted run resumes where it stopped:
+//   train      one expert per block of places (calibration and test blocks), in parallel;
+//              each expert is saved the moment it is trained (OUT/experts/)
+//   record     every expert shown every reference place of its block set (OUT/counts/record-*)
+//   calibrate  calibration queries, theta_h chosen on the calibration block only (OUT/calibration.json)
+//   evaluate   test queries, fusion with and without hyperactive neurons, sequence matching,
+//              baselines, results files and plots (OUT/results.*, OUT/diagnostics.json)
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neuroshard/ensemble/expert.hpp"
+#include "neuroshard/ensemble/protocol_config.hpp"
+#include "neuroshard/ensemble/report.hpp"
+#include "neuroshard/ensemble/responses.hpp"
+
+namespace neuroshard::ensemble {
+
+// Told about the progress of long stages: (stage, units done, units in all).
+using StageProgress = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+
+class VprPipeline {
+ public:
+  VprPipeline(ProtocolConfig config, std::filesystem::path out, StageProgress progress = {});
+  ~VprPipeline();
+
+  void train();
+  void record();
+  void calibrate();
+  void evaluate();
+  void run();  // all stages in order
+
+  const ProtocolConfig& config() const { return config_; }
+  const std::vector<MethodResult>& results() const { return results_; }
+  std::uint32_t theta_h() const { return theta_h_; }
+
+ private:
+  struct Block {
+    std::size_t index;
+    PlaceRange places;
+    bool calibration;
+  };
+  struct Data;
+
+  void load_data();
+  const PlaceRange& block_set(const Block& b) const { return b.calibration ? config_.calibration : config_.test; }
+  std::filesystem::path expert_file(const Block& b) const;
+  std::filesystem::path counts_file(const Block& b, const char* pass) const;
+  std::uint64_t counts_hash(const Block& b, const char* pass) const;
+  std::vector<ExpertModel> load_experts(bool calibration) const;
+  // Runs (or loads, when already on disk) one pass for the chosen blocks.
+  std::vector<SpikeCounts> responses(bool calibration, Pass pass, const std::string& stage);
+  void record_stage_time(const std::string& stage, double seconds);
+
+  ProtocolConfig config_;
+  std::filesystem::path out_;
+  StageProgress progress_;
+  std::unique_ptr<Data> data_;
+  std::vector<Block> blocks_;
+  std::uint32_t theta_h_ = 0;
+  std::vector<MethodResult> results_;
+};
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,67 @@
+#pragma once
+// A place-recognition protocol as the user writes it (TOML or JSON): data, place blocks, ground
+// truth, the expert configuration, regularisation and evaluation. Every field is validated on
+// load and every error names the file and the field.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/expert_config.hpp"
+
+namespace neuroshard::ensemble {
+
+class ConfigError : public DataError {
+ public:
+  using DataError::DataError;
+};
+
+// A traverse is a folder of images matching a pattern, or a list file.
+struct TraverseSpec {
+  std::filesystem::path folder;  // resolved against the data root
+  std::string pattern = "*";
+  std::filesystem::path list;    // alternative to folder
+};
+
+struct PlaceRange {
+  std::size_t first = 0, last = 0;  // [first, last) into the protocol's place list
+  std::size_t size() const { return last - first; }
+};
+
+struct ProtocolConfig {
+  std::filesystem::path file;  // where it was read from ("" for built-in ones)
+  std::string protocol;
+  std::uint64_t seed = 0;
+  unsigned threads = 0;  // 0: all hardware threads
+
+  std::filesystem::path data_root;
+  std::vector<TraverseSpec> references;  // one or more reference traverses
+  TraverseSpec query;
+  std::optional<std::filesystem::path> frame_filter;
+
+  PlaceRange calibration, test;
+  std::size_t block_size = 25;
+
+  std::size_t tolerance = 0;                  // ground truth: |query - place| <= tolerance
+  std::optional<std::size_t> also_tolerance;  // a second tolerance to report (e.g. 0)
+
+  ExpertConfig expert;
+  std::vector<std::uint32_t> theta_h_grid{0, 5, 10, 20, 40, 60, 80, 100, 120, 140, 160, 180, 200};
+  std::vector<int> sequence_lengths{2, 4, 6, 10};
+  bool sad = true;         // the SAD baseline on identical input
+  bool single_snn = false;  // the single non-modular SNN baseline (one neuron per place)
+};
+
+// Loads a .toml or .json file. data_root_override replaces [data].root when given.
+ProtocolConfig load_protocol_config(const std::filesystem::path& file,
+                                    const std::optional<std::filesystem::path>& data_root_override = {});
+
+// Parses configuration text (format "toml" or "json"); `origin` names it in errors and relative
+// data roots are resolved against `base_folder`.
+ProtocolConfig parse_protocol_config(const std::string& text, const std::string& format, const std::string& origin,
+                                     const std::filesystem::path& base_folder,
+                                     const std::optional<std::filesystem::path>& data_root_override = {});
+
+}  // namespace neuroshard::ensemble

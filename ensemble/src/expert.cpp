@@ -1,0 +1,89 @@
+#include "neuroshard/ensemble/expert.hpp"
+
+#include <numeric>
+
+namespace neuroshard::ensemble {
+
+ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::size_t block, std::size_t first_place,
+                           std::size_t places) {
+  ExpertModel model;
+  model.block = block;
+  model.first_place = first_place;
+  model.places = places;
+  model.seed = seed;
+  model.config_hash = config.hash();
+  const auto n_in = static_cast<Eigen::Index>(config.inputs), n_e = static_cast<Eigen::Index>(config.excitatory);
+  RandomStream weights(seed, {block, 0x57});  // "W"
+  RandomStream delays(seed, {block, 0x44});   // "D"
+  model.weights.resize(n_in, n_e);
+  model.delays_ms.resize(n_in, n_e);
+  for (Eigen::Index i = 0; i < n_in; ++i)
+    for (Eigen::Index j = 0; j < n_e; ++j) {
+      model.weights(i, j) = static_cast<float>(config.initial_weight_scale * (weights.uniform() + 0.01));
+      model.delays_ms(i, j) = static_cast<float>(config.max_delay_ms * delays.uniform());
+    }
+  model.theta_mv.assign(config.excitatory, static_cast<float>(config.exc.theta_init_mv));
+  model.assignment.assign(config.excitatory, kUnassigned);
+  return model;
+}
+
+ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass)
+    : config_(config),
+      partition_(std::make_unique<Partition>(PartitionConfig{.dt_ms = config.dt_ms,
+                                                             .seed = model.seed,
+                                                             .key = model.block * 8 + static_cast<std::uint64_t>(pass),
+                                                             .max_delay_ms = config.max_delay_ms + 1.0})) {
+  if (model.weights.rows() != Eigen::Index(config.inputs) || model.weights.cols() != Eigen::Index(config.excitatory))
+    fail_parameter("expert {}: weights are {}x{}, the configuration expects {}x{}", model.block, model.weights.rows(),
+                   model.weights.cols(), config.inputs, config.excitatory);
+  if (model.theta_mv.size() != config.excitatory)
+    fail_parameter("expert {}: {} theta values, the configuration expects {}", model.block, model.theta_mv.size(),
+                   config.excitatory);
+  input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
+  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory, config.exc);
+  auto& inh = partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
+  plastic_ = &partition_->connect(*input_, *exc_, "ge", models::Dense{model.weights, model.delays_ms},
+                                  models::TraceStdp{config.stdp});
+  partition_->connect(*exc_, inh, "ge", models::OneToOne{config.w_exc_to_inh});
+  partition_->connect(inh, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
+  counts_ = &partition_->monitor_spike_counts(*exc_);
+  for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
+  rates_.resize(config.inputs);
+  rest(config.initial_rest_ms, pass == Pass::Train);
+}
+
+void ExpertNetwork::rest(double duration_ms, bool learning) {
+  partition_->set_learning(learning);
+  input_->state().set_all(0.f);
+  partition_->run(duration_ms);
+}
+
+std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, bool learning) {
+  partition_->set_learning(learning);
+  if (learning) normalise_weights();
+  for (std::size_t i = 0; i < rates_.size(); ++i) rates_[i] = static_cast<float>(image[i] / config_.intensity);
+  counts_->restart();
+  input_->state().set_rates(rates_);
+  partition_->run(config_.stimulus_ms);
+  input_->state().set_all(0.f);
+  partition_->run(config_.rest_ms);
+  return counts_->counts();
+}
+
+void ExpertNetwork::normalise_weights() { models::normalise_incoming(plastic_->matrix(), config_.normalisation_total); }
+
+Eigen::MatrixXf ExpertNetwork::weights() const {
+  const SynapseMatrix& m = plastic_->matrix();
+  Eigen::MatrixXf w(static_cast<Eigen::Index>(m.sources()), static_cast<Eigen::Index>(m.targets()));
+  const auto values = m.weights();
+  for (std::uint32_t k = 0; k < m.size(); ++k) w(m.source(k), m.target(k)) = values[k];
+  return w;
+}
+
+std::vector<float> ExpertNetwork::theta_mv() const {
+  std::vector<float> theta(config_.excitatory);
+  for (Index j = 0; j < config_.excitatory; ++j) theta[j] = static_cast<float>(exc_->state().theta(j));
+  return theta;
+}
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,395 @@
+#include "neuroshard/ensemble/pipeline.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <mutex>
+
+#include "neuroshard/core/simulator.hpp"
+#include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/fusion.hpp"
+#include "neuroshard/ensemble/ground_truth.hpp"
+#include "neuroshard/ensemble/metrics.hpp"
+#include "neuroshard/ensemble/model_file.hpp"
+#include "neuroshard/ensemble/sad.hpp"
+#include "neuroshard/ensemble/training.hpp"
+#include "neuroshard/ensemble/traverse.hpp"
+
+#ifndef NEUROSHARD_VERSION
+#define NEUROSHARD_VERSION "unknown"
+#endif
+
+namespace neuroshard::ensemble {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct VprPipeline::Data {
+  std::vector<std::string> names;                  // file name of every place
+  std::vector<std::vector<PlaceImage>> references;  // per reference traverse, every place
+  std::vector<PlaceImage> queries;
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::uint64_t fnv(std::uint64_t h, std::string_view text) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+Traverse open_traverse(const TraverseSpec& spec, const fs::path& root) {
+  if (!spec.list.empty()) return traverse_from_list(spec.list.is_absolute() ? spec.list : root / spec.list);
+  return traverse_from_folder(spec.folder.is_absolute() ? spec.folder : root / spec.folder, spec.pattern);
+}
+
+// Serialises progress reports from worker threads.
+class ProgressCounter {
+ public:
+  ProgressCounter(const StageProgress& report, std::string stage, std::size_t total)
+      : report_(report), stage_(std::move(stage)), total_(total) {
+    if (report_) report_(stage_, 0, total_);
+  }
+  void add(std::size_t n = 1) {
+    const std::size_t done = done_ += n;
+    if (!report_) return;
+    std::lock_guard lock(mutex_);
+    report_(stage_, done, total_);
+  }
+
+ private:
+  const StageProgress& report_;
+  std::string stage_;
+  std::size_t total_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex mutex_;
+};
+
+json read_json(const fs::path& file, const std::string& needed_by) {
+  std::ifstream in(file);
+  if (!in) throw DataError(fmt::format("{} needs {}; run the earlier stage first", needed_by, file.string()));
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw DataError(fmt::format("{} is not valid JSON: {}", file.string(), e.what()));
+  }
+}
+
+std::size_t own_place_recall(const ExpertModel& model, const SpikeCounts& queries, std::span<const std::uint32_t> activity,
+                             std::size_t block_set_first, std::uint32_t theta_h, std::size_t& silent) {
+  // The expert alone, asked the queries of its own places: how many does it answer correctly?
+  const Eigen::Index offset = static_cast<Eigen::Index>(model.first_place - block_set_first);
+  SpikeCounts own = queries.middleRows(offset, static_cast<Eigen::Index>(model.places));
+  ExpertModel local = model;
+  local.first_place = 0;
+  const ExpertAnswers answers[] = {{&local, &own, activity}};
+  const FusedScores fused = fuse(answers, 0, model.places, theta_h);
+  const Evaluation e = evaluate(fused.scores, GroundTruth::index_aligned(model.places, model.places, 0), fused.silent);
+  silent = e.silent;
+  return static_cast<std::size_t>(e.p_at_100r * static_cast<double>(model.places) + 0.5);
+}
+
+}  // namespace
+
+VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress)
+    : config_(std::move(config)), out_(std::move(out)), progress_(std::move(progress)) {
+  std::size_t index = 0;
+  for (const PlaceBlock& b : place_blocks(config_.calibration.first, config_.calibration.last, config_.block_size))
+    blocks_.push_back({index++, {b.first, b.last}, true});
+  for (const PlaceBlock& b : place_blocks(config_.test.first, config_.test.last, config_.block_size))
+    blocks_.push_back({index++, {b.first, b.last}, false});
+  fs::create_directories(out_ / "experts");
+  fs::create_directories(out_ / "counts");
+}
+
+VprPipeline::~VprPipeline() = default;
+
+void VprPipeline::load_data() {
+  if (data_) return;
+  const auto start = Clock::now();
+  std::vector<Traverse> traverses;
+  for (const auto& spec : config_.references) traverses.push_back(open_traverse(spec, config_.data_root));
+  traverses.push_back(open_traverse(config_.query, config_.data_root));
+  if (config_.frame_filter) {
+    const fs::path filter = config_.frame_filter->is_absolute() ? *config_.frame_filter : config_.data_root / *config_.frame_filter;
+    for (auto& t : traverses) t = apply_frame_filter(t, filter);
+  }
+  traverses = common_places(traverses);
+  const std::size_t available = traverses.front().size();
+  const std::size_t needed = std::max(config_.calibration.last, config_.test.last);
+  if (needed > available)
+    throw ConfigError(fmt::format("{}: places end at {} but the data under {} holds {} common places",
+                                  config_.file.string(), needed, config_.data_root.string(), available));
+  auto data = std::make_unique<Data>();
+  for (auto& t : traverses) t.files.resize(needed);
+  for (const auto& f : traverses.front().files) data->names.push_back(f.filename().string());
+  for (std::size_t r = 0; r + 1 < traverses.size(); ++r)
+    data->references.push_back(load_images(traverses[r], {}, config_.threads));
+  data->queries = load_images(traverses.back(), {}, config_.threads);
+  data_ = std::move(data);
+  spdlog::info("loaded {} places x {} traverses from {} in {:.1f} s", needed, traverses.size(),
+               config_.data_root.string(), seconds_since(start));
+}
+
+fs::path VprPipeline::expert_file(const Block& b) const {
+  return out_ / "experts" / fmt::format("expert-{:04d}.nsx", b.index);
+}
+fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
+  return out_ / "counts" / fmt::format("{}-{:04d}.nsc", pass, b.index);
+}
+std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
+  std::uint64_t h = fnv(0xcbf29ce484222325ull, fmt::format("{} {} {} {}", config_.expert.hash(), config_.seed, b.index, pass));
+  const PlaceRange& range = block_set(b);
+  for (std::size_t p = range.first; p < range.last; ++p) h = fnv(h, data_->names[p]);
+  return h;
+}
+
+void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
+  json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "stage timing") : json::object();
+  stages[stage] = seconds;
+  write_file_atomically(out_ / "stages.json", stages.dump(2));
+}
+
+void VprPipeline::train() {
+  load_data();
+  const auto start = Clock::now();
+  const std::uint64_t hash = config_.expert.hash();
+  std::vector<const Block*> pending;
+  for (const Block& b : blocks_) {
+    if (fs::exists(expert_file(b)))
+      load_expert(expert_file(b), hash);  // a finished expert of this configuration: keep it
+    else
+      pending.push_back(&b);
+  }
+  std::size_t total = 0;
+  for (const Block* b : pending)
+    total += static_cast<std::size_t>(config_.expert.epochs) * config_.references.size() * b->places.size();
+  spdlog::info("train: {} experts, {} already trained, {} presentations to go", blocks_.size(),
+               blocks_.size() - pending.size(), total);
+  ProgressCounter counter(progress_, "train", total);
+  parallel_for(pending.size(), config_.threads, [&](std::size_t i) {
+    const Block& b = *pending[i];
+    PlaceImages references;
+    for (const auto& traverse : data_->references)
+      references.emplace_back(traverse.data() + b.places.first, b.places.size());
+    ExpertModel model = train_expert(config_.expert,
+                                     initial_expert(config_.expert, config_.seed, b.index, b.places.first, b.places.size()),
+                                     references, [&](std::size_t, std::size_t) { counter.add(); });
+    save_expert(expert_file(b), model);
+    spdlog::debug("expert {} (places {}..{}) trained and saved", b.index, b.places.first, b.places.last - 1);
+  });
+  record_stage_time("train", seconds_since(start));
+}
+
+std::vector<ExpertModel> VprPipeline::load_experts(bool calibration) const {
+  std::vector<ExpertModel> experts;
+  for (const Block& b : blocks_)
+    if (b.calibration == calibration) {
+      if (!fs::exists(expert_file(b)))
+        throw DataError(fmt::format("expert {} is missing ({}); run the train stage first", b.index,
+                                    expert_file(b).string()));
+      experts.push_back(load_expert(expert_file(b), config_.expert.hash()));
+    }
+  return experts;
+}
+
+std::vector<SpikeCounts> VprPipeline::responses(bool calibration, Pass pass, const std::string& stage) {
+  load_data();
+  const char* name = pass == Pass::Record ? "record" : "query";
+  std::vector<const Block*> chosen;
+  for (const Block& b : blocks_)
+    if (b.calibration == calibration) chosen.push_back(&b);
+  const std::vector<ExpertModel> experts = load_experts(calibration);
+  std::vector<SpikeCounts> counts(chosen.size());
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    if (fs::exists(counts_file(*chosen[i], name)))
+      counts[i] = load_counts(counts_file(*chosen[i], name), counts_hash(*chosen[i], name)).counts;
+    else
+      pending.push_back(i);
+  }
+  const PlaceRange& range = calibration ? config_.calibration : config_.test;
+  ProgressCounter counter(progress_, stage, pending.size() * range.size());
+  parallel_for(pending.size(), config_.threads, [&](std::size_t n) {
+    const std::size_t i = pending[n];
+    const std::vector<PlaceImage>& source = pass == Pass::Record ? data_->references.front() : data_->queries;
+    counts[i] = respond(config_.expert, experts[i], std::span(source).subspan(range.first, range.size()), pass,
+                        [&](std::size_t, std::size_t) { counter.add(); });
+    save_counts(counts_file(*chosen[i], name), {chosen[i]->index, name, counts_hash(*chosen[i], name), counts[i]});
+  });
+  return counts;
+}
+
+void VprPipeline::record() {
+  const auto start = Clock::now();
+  responses(true, Pass::Record, "record");
+  responses(false, Pass::Record, "record");
+  record_stage_time("record", seconds_since(start));
+}
+
+void VprPipeline::calibrate() {
+  const auto start = Clock::now();
+  const auto experts = load_experts(true);
+  const auto record = responses(true, Pass::Record, "record");
+  const auto queries = responses(true, Pass::Query, "calibration queries");
+  std::vector<std::vector<std::uint32_t>> activity;
+  std::vector<ExpertAnswers> answers;
+  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
+  for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
+  const GroundTruth truth = GroundTruth::index_aligned(config_.calibration.size(), config_.calibration.size(), config_.tolerance);
+  json curve = json::array();
+  double best = -1.0;
+  for (std::uint32_t theta : config_.theta_h_grid) {
+    const FusedScores fused = fuse(answers, config_.calibration.first, config_.calibration.size(), theta);
+    const double p = ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r;
+    curve.push_back({{"theta_h", theta}, {"p_at_100r", p}});
+    if (p > best) {
+      best = p;
+      theta_h_ = theta;
+    }
+  }
+  const json result = {{"theta_h", theta_h_},
+                       {"p_at_100r", best},
+                       {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid, "
+                                                 "first of equals",
+                                                 config_.calibration.first, config_.calibration.last - 1, experts.size())},
+                       {"curve", curve}};
+  write_file_atomically(out_ / "calibration.json", result.dump(2));
+  spdlog::info("calibrate: theta_h = {} (P@100R {:.3f} on the calibration block)", theta_h_, best);
+  record_stage_time("calibrate", seconds_since(start));
+}
+
+void VprPipeline::evaluate() {
+  const auto start = Clock::now();
+  const json calibration = read_json(out_ / "calibration.json", "evaluate");
+  theta_h_ = calibration.at("theta_h").get<std::uint32_t>();
+  const auto experts = load_experts(false);
+  const auto record = responses(false, Pass::Record, "record");
+  const auto queries = responses(false, Pass::Query, "test queries");
+  const std::size_t n = config_.test.size();
+  std::vector<std::vector<std::uint32_t>> activity;
+  std::vector<ExpertAnswers> answers;
+  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
+  for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
+
+  struct Scored {
+    std::string method;
+    Eigen::MatrixXd scores;
+    std::vector<bool> silent;
+    std::vector<TunedParameter> tuned;
+  };
+  std::vector<Scored> methods;
+  const TunedParameter theta_param{"theta_h", theta_h_, calibration.at("chosen_on").get<std::string>()};
+  {
+    FusedScores kept = fuse(answers, config_.test.first, n, 0);
+    methods.push_back({"ensemble-snn (hyperactive kept)", std::move(kept.scores), std::move(kept.silent),
+                       {{"theta_h", 0, "disabled"}}});
+    FusedScores reg = fuse(answers, config_.test.first, n, theta_h_);
+    for (int length : config_.sequence_lengths)
+      methods.push_back({fmt::format("ensemble-snn (regularised) + sequence L={}", length), sequence_scores(reg.scores, length),
+                         sequence_silent(reg.silent, length), {theta_param, {"sequence_length", length, "reported"}}});
+    methods.insert(methods.begin() + 1, Scored{"ensemble-snn (regularised)", std::move(reg.scores), std::move(reg.silent), {theta_param}});
+  }
+  if (config_.sad) {
+    const std::vector<PlaceImage> refs(data_->references.front().begin() + static_cast<std::ptrdiff_t>(config_.test.first),
+                                       data_->references.front().begin() + static_cast<std::ptrdiff_t>(config_.test.last));
+    const std::vector<PlaceImage> qs(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
+                                     data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
+    methods.insert(methods.begin(), Scored{"sad", sad_scores(refs, qs, config_.threads), {}, {}});
+  }
+  if (config_.single_snn) {
+    // The earlier single network: one excitatory neuron per place, trained on every test place.
+    ExpertConfig single = config_.expert;
+    single.excitatory = n;
+    const fs::path file = out_ / "experts" / "single-snn.nsx";
+    const Block whole{1'000'000, config_.test, false};
+    ExpertModel model;
+    if (fs::exists(file)) {
+      model = load_expert(file, single.hash());
+    } else {
+      PlaceImages references;
+      for (const auto& traverse : data_->references) references.emplace_back(traverse.data() + config_.test.first, n);
+      ProgressCounter counter(progress_, "single SNN", static_cast<std::size_t>(single.epochs) * references.size() * n);
+      model = train_expert(single, initial_expert(single, config_.seed, whole.index, config_.test.first, n), references,
+                           [&](std::size_t, std::size_t) { counter.add(); });
+      save_expert(file, model);
+    }
+    const SpikeCounts answers_single =
+        respond(single, model, std::span(data_->queries).subspan(config_.test.first, n), Pass::Query);
+    const std::vector<std::uint32_t> no_activity(n, 0);
+    const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
+    FusedScores fused = fuse(one, config_.test.first, n, 0);
+    methods.push_back({"single-snn (one neuron per place)", std::move(fused.scores), std::move(fused.silent), {}});
+  }
+
+  json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "evaluate") : json::object();
+  stages["evaluate"] = seconds_since(start);
+  std::vector<StageTime> stage_seconds;
+  for (const char* stage : {"train", "record", "calibrate", "evaluate"})
+    if (stages.contains(stage)) stage_seconds.push_back({stage, stages[stage].get<double>()});
+
+  std::vector<std::pair<std::size_t, std::string>> truths{{config_.tolerance, ""}};
+  if (config_.also_tolerance && *config_.also_tolerance != config_.tolerance)
+    truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance)});
+  results_.clear();
+  for (const auto& [tolerance, suffix] : truths) {
+    const GroundTruth truth = GroundTruth::index_aligned(n, n, tolerance);
+    for (const Scored& m : methods)
+      results_.push_back({config_.protocol, m.method + suffix,
+                          fmt::format("same place index, tolerance {}", tolerance),
+                          ensemble::evaluate(m.scores, truth, m.silent), m.tuned, config_.seed, stage_seconds,
+                          NEUROSHARD_VERSION});
+  }
+
+  // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
+  // block (for analysis only: theta_h is chosen on the calibration block).
+  json per_expert = json::array();
+  for (std::size_t i = 0; i < experts.size(); ++i) {
+    std::size_t silent_kept = 0, silent_reg = 0;
+    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.test.first, 0, silent_kept);
+    const std::size_t reg = own_place_recall(experts[i], queries[i], activity[i], config_.test.first, theta_h_, silent_reg);
+    std::size_t hyperactive = 0, assigned = 0;
+    for (std::size_t e = 0; e < activity[i].size(); ++e) {
+      hyperactive += theta_h_ > 0 && activity[i][e] >= theta_h_;
+      assigned += experts[i].assignment[e] != kUnassigned;
+    }
+    per_expert.push_back({{"expert", experts[i].block},
+                          {"first_place", experts[i].first_place},
+                          {"places", experts[i].places},
+                          {"own_places_r1_kept", double(kept) / double(experts[i].places)},
+                          {"own_places_r1_regularised", double(reg) / double(experts[i].places)},
+                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(n)},
+                          {"assigned_neurons", assigned},
+                          {"hyperactive_neurons", hyperactive}});
+  }
+  json test_curve = json::array();
+  const GroundTruth truth = GroundTruth::index_aligned(n, n, config_.tolerance);
+  for (std::uint32_t theta : config_.theta_h_grid) {
+    const FusedScores fused = fuse(answers, config_.test.first, n, theta);
+    test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
+  }
+  const json diagnostics = {{"theta_h", theta_h_}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
+                            {"theta_h_curve_calibration", calibration.at("curve")}};
+  write_file_atomically(out_ / "diagnostics.json", diagnostics.dump(2));
+  record_stage_time("evaluate", seconds_since(start));
+  write_report(out_, results_);
+}
+
+void VprPipeline::run() {
+  train();
+  record();
+  calibrate();
+  evaluate();
+}
+
+}  // namespace neuroshard::ensemble

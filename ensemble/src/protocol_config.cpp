@@ -1,0 +1,292 @@
+#include "neuroshard/ensemble/protocol_config.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace neuroshard::ensemble {
+
+namespace {
+
+using nlohmann::json;
+
+// Reads one table of the configuration, remembering which keys were used so that any other key
+// is reported as unknown (a misspelt field must not be silently ignored).
+class Table {
+ public:
+  Table(const json& node, std::string path, const std::string& origin)
+      : node_(node), path_(std::move(path)), origin_(origin) {
+    if (!node_.is_object()) fail("must be a table");
+  }
+
+  template <class T>
+  std::optional<T> optional(const std::string& key) {
+    used_.insert(key);
+    if (!node_.contains(key)) return std::nullopt;
+    return convert<T>(node_.at(key), key);
+  }
+  template <class T>
+  T get(const std::string& key, T fallback) {
+    return optional<T>(key).value_or(fallback);
+  }
+  template <class T>
+  T required(const std::string& key) {
+    auto value = optional<T>(key);
+    if (!value) fail_field(key, "is missing");
+    return *value;
+  }
+  double number(const std::string& key, double fallback, double min, double max, bool min_open = false) {
+    const double value = get<double>(key, fallback);
+    if (value < min || value > max || (min_open && value == min))
+      fail_field(key, fmt::format("is {}, expected a value in {}{}, {}]", value, min_open ? "(" : "[", min, max));
+    return value;
+  }
+  std::size_t count(const std::string& key, std::size_t fallback, std::size_t min, std::size_t max) {
+    const auto value = get<std::int64_t>(key, static_cast<std::int64_t>(fallback));
+    if (value < static_cast<std::int64_t>(min) || value > static_cast<std::int64_t>(max))
+      fail_field(key, fmt::format("is {}, expected an integer in [{}, {}]", value, min, max));
+    return static_cast<std::size_t>(value);
+  }
+  std::optional<Table> table(const std::string& key) {
+    used_.insert(key);
+    if (!node_.contains(key)) return std::nullopt;
+    return Table(node_.at(key), name(key), origin_);
+  }
+  const json& raw(const std::string& key) {
+    used_.insert(key);
+    return node_.at(key);
+  }
+  bool has(const std::string& key) const { return node_.contains(key); }
+
+  // Every key present must have been read.
+  void finish() const {
+    for (auto it = node_.begin(); it != node_.end(); ++it)
+      if (!used_.count(it.key()))
+        throw ConfigError(fmt::format("{}: unknown field '{}'; expected one of: {}", origin_, name(it.key()),
+                                      fmt::join(used_, ", ")));
+  }
+
+  [[noreturn]] void fail_field(const std::string& key, const std::string& what) const {
+    throw ConfigError(fmt::format("{}: field '{}' {}", origin_, name(key), what));
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ConfigError(fmt::format("{}: '{}' {}", origin_, path_.empty() ? "(top level)" : path_, what));
+  }
+  std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& origin() const { return origin_; }
+
+ private:
+  template <class T>
+  T convert(const json& value, const std::string& key) const {
+    try {
+      if constexpr (std::is_same_v<T, bool>) {
+        if (!value.is_boolean()) fail_field(key, fmt::format("is {}, expected true or false", value.dump()));
+      } else if constexpr (std::is_integral_v<T>) {
+        if (!value.is_number_integer()) fail_field(key, fmt::format("is {}, expected an integer", value.dump()));
+      } else if constexpr (std::is_floating_point_v<T>) {
+        if (!value.is_number()) fail_field(key, fmt::format("is {}, expected a number", value.dump()));
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        if (!value.is_string()) fail_field(key, fmt::format("is {}, expected a string", value.dump()));
+      }
+      return value.get<T>();
+    } catch (const json::exception& e) {
+      fail_field(key, fmt::format("has the wrong type: {}", value.dump()));
+    }
+  }
+
+  const json& node_;
+  std::string path_;
+  const std::string& origin_;
+  std::set<std::string> used_;
+};
+
+json toml_to_json(const std::string& text, const std::string& origin) {
+  try {
+    const toml::table table = toml::parse(text, origin);
+    std::ostringstream out;
+    out << toml::json_formatter{table};
+    return json::parse(out.str());
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw ConfigError(fmt::format("{}:{}:{}: {}", origin, where.line, where.column, e.description()));
+  }
+}
+
+TraverseSpec read_traverse(Table t) {
+  TraverseSpec spec;
+  if (auto folder = t.optional<std::string>("folder")) spec.folder = *folder;
+  spec.pattern = t.get<std::string>("pattern", "*");
+  if (auto list = t.optional<std::string>("list")) spec.list = *list;
+  if (spec.folder.empty() == spec.list.empty()) t.fail("needs exactly one of 'folder' or 'list'");
+  t.finish();
+  return spec;
+}
+
+PlaceRange read_range(Table& t, const std::string& key) {
+  const json& node = t.raw(key);
+  if (!node.is_array() || node.size() != 2 || !node[0].is_number_unsigned() || !node[1].is_number_unsigned())
+    t.fail_field(key, fmt::format("is {}, expected [first, last) as two non-negative integers", node.dump()));
+  PlaceRange range{node[0].get<std::size_t>(), node[1].get<std::size_t>()};
+  if (range.last <= range.first)
+    t.fail_field(key, fmt::format("is [{}, {}), expected first < last", range.first, range.last));
+  return range;
+}
+
+template <class T>
+std::vector<T> read_list(Table& t, const std::string& key, std::vector<T> fallback, long long min, long long max) {
+  if (!t.has(key)) {
+    t.optional<json>(key);
+    return fallback;
+  }
+  const json& node = t.raw(key);
+  if (!node.is_array()) t.fail_field(key, fmt::format("is {}, expected a list of integers", node.dump()));
+  std::vector<T> values;
+  for (const json& v : node) {
+    if (!v.is_number_integer() || v.get<long long>() < min || v.get<long long>() > max)
+      t.fail_field(key, fmt::format("holds {}, expected integers in [{}, {}]", v.dump(), min, max));
+    values.push_back(v.get<T>());
+  }
+  return values;
+}
+
+void read_network(Table t, ExpertConfig& e) {
+  e.excitatory = t.count("excitatory", e.excitatory, 1, 100000);
+  e.exc.tau_ge_ms = t.number("tau_ge_ms", e.exc.tau_ge_ms, 0.0, 1e6, true);
+  e.exc.tau_gi_ms = t.number("tau_gi_ms", e.exc.tau_gi_ms, 0.0, 1e6, true);
+  e.inh.tau_ge_ms = e.exc.tau_ge_ms;
+  e.inh.tau_gi_ms = e.exc.tau_gi_ms;
+  e.exc.theta_plus_mv = t.number("theta_plus_mv", e.exc.theta_plus_mv, 0.0, 100.0);
+  e.exc.tau_theta_ms = t.number("tau_theta_ms", e.exc.tau_theta_ms, 0.0, 1e12, true);
+  e.stdp.nu_pre = t.number("nu_pre", e.stdp.nu_pre, 0.0, 1.0);
+  e.stdp.nu_post = t.number("nu_post", e.stdp.nu_post, 0.0, 1.0);
+  const auto sign = t.get<std::string>("pre_sign", "potentiate");
+  if (sign == "potentiate")
+    e.stdp.pre_sign = models::PreTermSign::Potentiate;
+  else if (sign == "depress")
+    e.stdp.pre_sign = models::PreTermSign::Depress;
+  else
+    t.fail_field("pre_sign", fmt::format("is '{}', expected 'potentiate' (reference code) or 'depress' (Diehl & Cook)", sign));
+  e.w_exc_to_inh = static_cast<float>(t.number("w_exc_to_inh", e.w_exc_to_inh, 0.0, 1e4));
+  e.w_inh_to_exc = static_cast<float>(t.number("w_inh_to_exc", e.w_inh_to_exc, 0.0, 1e4));
+  e.dt_ms = t.number("dt_ms", e.dt_ms, 0.0, 10.0, true);
+  t.finish();
+}
+
+void read_training(Table t, ExpertConfig& e) {
+  e.epochs = static_cast<int>(t.count("epochs", static_cast<std::size_t>(e.epochs), 1, 100000));
+  e.assignment_epochs = static_cast<int>(t.count("assignment_epochs", static_cast<std::size_t>(e.assignment_epochs), 1, 100000));
+  if (e.assignment_epochs > e.epochs)
+    t.fail_field("assignment_epochs", fmt::format("is {}, expected at most epochs = {}", e.assignment_epochs, e.epochs));
+  e.stimulus_ms = t.number("stimulus_ms", e.stimulus_ms, 0.0, 1e6, true);
+  e.rest_ms = t.number("rest_ms", e.rest_ms, 0.0, 1e6);
+  e.initial_rest_ms = t.number("initial_rest_ms", e.initial_rest_ms, 0.0, 1e6);
+  e.intensity = t.number("intensity", e.intensity, 0.0, 1e6, true);
+  e.normalisation_total = t.number("normalisation_total", e.normalisation_total, 0.0, 1e6, true);
+  t.finish();
+}
+
+void read_variants(Table t, ExpertConfig& e) {
+  e.renormalise_after_training = t.get<bool>("renormalise_after_training", e.renormalise_after_training);
+  const auto theta = t.get<std::string>("theta_at_test", "learned");
+  if (theta == "learned")
+    e.theta_at_test = ThetaAtTest::Learned;
+  else if (theta == "mean")
+    e.theta_at_test = ThetaAtTest::Mean;
+  else
+    t.fail_field("theta_at_test", fmt::format("is '{}', expected 'learned' or 'mean'", theta));
+  t.finish();
+}
+
+}  // namespace
+
+ProtocolConfig parse_protocol_config(const std::string& text, const std::string& format, const std::string& origin,
+                                     const std::filesystem::path& base_folder,
+                                     const std::optional<std::filesystem::path>& data_root_override) {
+  json document;
+  if (format == "toml") {
+    document = toml_to_json(text, origin);
+  } else if (format == "json") {
+    try {
+      document = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw ConfigError(fmt::format("{}: not valid JSON: {}", origin, e.what()));
+    }
+  } else {
+    throw ConfigError(fmt::format("{}: unknown configuration format '{}', expected .toml or .json", origin, format));
+  }
+
+  ProtocolConfig c;
+  c.file = origin;
+  Table top(document, "", origin);
+  c.protocol = top.required<std::string>("protocol");
+  c.seed = top.get<std::uint64_t>("seed", 0);
+  c.threads = static_cast<unsigned>(top.count("threads", 0, 0, 1024));
+
+  auto data = top.table("data");
+  if (!data) top.fail_field("data", "is missing");
+  const std::filesystem::path root = data->get<std::string>("root", ".");
+  c.data_root = data_root_override ? *data_root_override : (root.is_absolute() ? root : base_folder / root);
+  const json& refs = data->raw("reference");
+  if (refs.is_array()) {
+    for (std::size_t i = 0; i < refs.size(); ++i)
+      c.references.push_back(read_traverse(Table(refs[i], data->name(fmt::format("reference[{}]", i)), origin)));
+  } else {
+    c.references.push_back(read_traverse(Table(refs, data->name("reference"), origin)));
+  }
+  if (c.references.empty()) data->fail_field("reference", "is empty, expected at least one reference traverse");
+  if (!data->has("query")) data->fail_field("query", "is missing");
+  c.query = read_traverse(*data->table("query"));
+  if (auto filter = data->optional<std::string>("frame_filter")) c.frame_filter = *filter;
+  data->finish();
+
+  auto places = top.table("places");
+  if (!places) top.fail_field("places", "is missing");
+  c.calibration = read_range(*places, "calibration");
+  c.test = read_range(*places, "test");
+  c.block_size = places->count("block_size", 25, 1, 100000);
+  places->finish();
+  if (c.calibration.last > c.test.first && c.test.last > c.calibration.first)
+    throw ConfigError(fmt::format("{}: places.calibration [{}, {}) and places.test [{}, {}) overlap; tuning must "
+                                  "not see the test places",
+                                  origin, c.calibration.first, c.calibration.last, c.test.first, c.test.last));
+
+  if (auto gt = top.table("ground_truth")) {
+    c.tolerance = gt->count("tolerance", 0, 0, 100000);
+    if (gt->has("also_tolerance")) c.also_tolerance = gt->count("also_tolerance", 0, 0, 100000);
+    gt->finish();
+  }
+  if (auto network = top.table("network")) read_network(*network, c.expert);
+  if (auto training = top.table("training")) read_training(*training, c.expert);
+  if (auto variants = top.table("variants")) read_variants(*variants, c.expert);
+  if (auto reg = top.table("regularisation")) {
+    c.theta_h_grid = read_list<std::uint32_t>(*reg, "theta_h_grid", c.theta_h_grid, 0, 1000000);
+    if (c.theta_h_grid.empty()) reg->fail_field("theta_h_grid", "is empty, expected at least one value");
+    reg->finish();
+  }
+  if (auto ev = top.table("evaluation")) {
+    c.sequence_lengths = read_list<int>(*ev, "sequence_lengths", c.sequence_lengths, 1, 1000);
+    c.sad = ev->get<bool>("sad", c.sad);
+    c.single_snn = ev->get<bool>("single_snn", c.single_snn);
+    ev->finish();
+  }
+  top.finish();
+  return c;
+}
+
+ProtocolConfig load_protocol_config(const std::filesystem::path& file,
+                                    const std::optional<std::filesystem::path>& data_root_override) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(fmt::format("cannot read configuration file {}", file.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string extension = file.extension().string();
+  const std::string format = extension == ".toml" ? "toml" : extension == ".json" ? "json" : extension;
+  return parse_protocol_config(text.str(), format, file.string(), file.parent_path(), data_root_override);
+}
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,34 @@
+#include "neuroshard/ensemble/responses.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace neuroshard::ensemble {
+
+ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model) {
+  ExpertModel result = model;
+  if (config.theta_at_test == ThetaAtTest::Mean && !model.theta_mv.empty()) {
+    const double mean = std::accumulate(model.theta_mv.begin(), model.theta_mv.end(), 0.0) /
+                        static_cast<double>(model.theta_mv.size());
+    std::fill(result.theta_mv.begin(), result.theta_mv.end(), static_cast<float>(mean));
+  }
+  return result;
+}
+
+SpikeCounts respond(const ExpertConfig& config, const ExpertModel& model, std::span<const PlaceImage> images, Pass pass,
+                    const ResponseProgress& progress) {
+  ExpertNetwork network(config, test_time_model(config, model), pass);
+  SpikeCounts counts(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(config.excitatory));
+  constexpr std::uint32_t kMax = std::numeric_limits<std::uint16_t>::max();
+  for (std::size_t q = 0; q < images.size(); ++q) {
+    const auto spikes = network.present(images[q], false);
+    for (std::size_t e = 0; e < spikes.size(); ++e)
+      counts(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(e)) =
+          static_cast<std::uint16_t>(std::min(spikes[e], kMax));
+    if (progress) progress(q + 1, images.size());
+  }
+  return counts;
+}
+
+}  // namespace neuroshard::ensemble

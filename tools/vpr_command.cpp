@@ -1,0 +1,93 @@
+#include "vpr_command.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "neuroshard/ensemble/pipeline.hpp"
+#include "neuroshard/ensemble/protocol_config.hpp"
+#include "neuroshard/ensemble/report.hpp"
+#include "progress_bar.hpp"
+
+#ifndef NEUROSHARD_DEFAULT_CONFIG
+#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
+#endif
+
+namespace neuroshard::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct VprOptions {
+  std::string config;
+  std::string out;
+  std::string data_root;
+  int threads = -1;
+  bool no_progress = false;
+};
+
+void run_stage(const std::string& stage, const VprOptions& options) {
+  const fs::path config_file = options.config.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(options.config);
+  std::optional<fs::path> data_root;
+  if (!options.data_root.empty()) data_root = options.data_root;
+  ensemble::ProtocolConfig config = ensemble::load_protocol_config(config_file, data_root);
+  if (options.threads >= 0) config.threads = static_cast<unsigned>(options.threads);
+  const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
+  spdlog::info("protocol '{}' from {}, data under {}, output in {}", config.protocol, config_file.string(),
+               config.data_root.string(), out.string());
+  auto bar = std::make_shared<ProgressBar>(!options.no_progress);
+  ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
+    bar->update(s, done, total);
+  });
+  if (stage == "run") pipeline.run();
+  if (stage == "train") pipeline.train();
+  if (stage == "record") pipeline.record();
+  if (stage == "calibrate") pipeline.calibrate();
+  if (stage == "evaluate") pipeline.evaluate();
+  bar->finish();
+  if (stage == "run" || stage == "evaluate") {
+    std::cout << ensemble::comparison_table(pipeline.results());
+    std::cout << fmt::format("theta_h = {} (chosen on the calibration block); results in {}\n", pipeline.theta_h(),
+                             (out / "results.json").string());
+  }
+}
+
+}  // namespace
+
+void add_vpr_command(CLI::App& app, bool& verbose) {
+  auto* vpr = app.add_subcommand("vpr", "Place recognition with an ensemble of spiking experts");
+  vpr->require_subcommand(0, 1);
+  auto options = std::make_shared<VprOptions>();
+  const std::pair<const char*, const char*> stages[] = {
+      {"run", "All stages: train, record, calibrate, evaluate (default)"},
+      {"train", "Train one expert per block of places (resumes from finished experts)"},
+      {"record", "Show every expert every reference place of its block set"},
+      {"calibrate", "Choose theta_h on the calibration block"},
+      {"evaluate", "Answer the test queries, fuse, compare with the baselines, write results"}};
+  auto add_options = [&](CLI::App* command) {
+    command->add_option("--config", options->config, "Protocol configuration (.toml or .json); default: the embedded data set")
+        ->check(CLI::ExistingFile);
+    command->add_option("--out", options->out, "Output folder (default: neuroshard-out/<protocol>)");
+    command->add_option("--data-root", options->data_root, "Folder the configuration's data paths are relative to")
+        ->check(CLI::ExistingDirectory);
+    command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    command->add_flag("--no-progress", options->no_progress, "No progress bar");
+    command->add_flag("--verbose,-v", verbose, "More log output");
+  };
+  add_options(vpr);
+  for (const auto& [name, help] : stages) {
+    auto* command = vpr->add_subcommand(name, help);
+    add_options(command);
+    command->callback([options, stage = std::string(name)] { run_stage(stage, *options); });
+  }
+  vpr->callback([vpr, options] {
+    if (vpr->get_subcommands().empty()) run_stage("run", *options);
+  });
+}
+
+}  // namespace neuroshard::tools
