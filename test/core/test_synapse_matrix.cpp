@@ -51,7 +51,11 @@ TEST_F(SynapseMatrixLayout, RowsAreContiguousAndGroupedByIncreasingDelay) {
     if (s + 1 < 4) {
       EXPECT_EQ(m.row_end(s), m.row_begin(s + 1));
     }
+    const auto offsets = m.group_offsets(s);
+    ASSERT_EQ(offsets.size(), std::size_t(m.max_delay_steps()) + 2);
+    EXPECT_EQ(offsets.back(), m.row_end(s));
     for (Step d = 0; d <= m.max_delay_steps(); ++d) {
+      EXPECT_EQ(offsets[std::size_t(d)], m.group_begin(s, d));
       if (d > 0) {
         EXPECT_EQ(m.group_begin(s, d), m.group_end(s, d - 1));
       }

@@ -140,4 +140,54 @@ TEST(Connectivity, PlasticProjectionCountsEventsWithAndWithoutLearning) {
   }
 }
 
+// A plastic projection delivers the same inputs and counts the same events on arrival whether
+// learning is on, off, or switched while spikes are in flight (the rule's rates are 0 here so
+// that the weights stay put and every pattern must give the static answer).
+TEST(Connectivity, PlasticProjectionIsConsistentAcrossLearningSwitches) {
+  Eigen::MatrixXf weights(3, 4), delays_ms(3, 4);
+  weights << 1, 2, 4, 8,  //
+             16, 32, 64, 128,  //
+             256, 512, 1024, 2048;
+  delays_ms << 0.0f, 0.3f, 1.0f, 2.0f,  //
+               0.1f, 0.1f, 0.0f, 1.5f,  //
+               2.0f, 0.0f, 0.7f, 0.2f;
+  const std::vector<Fired> script{{0, {0, 2}}, {3, {1}}, {5, {0, 1, 2}}, {12, {2}}, {18, {0}}, {19, {1}}, {33, {0, 1, 2}}};
+  const Step steps = 60;
+  // Expected input and cumulative event count after every step, from the definition.
+  std::vector<std::vector<float>> expected_input(steps, std::vector<float>(4, 0.f));
+  std::vector<std::uint64_t> expected_events(steps, 0);
+  for (const Fired& f : script)
+    for (Index i : f.sources)
+      for (Index j = 0; j < 4; ++j) {
+        const Step arrival = f.step + Step(std::llround(delays_ms(i, j) / kDt));
+        if (arrival >= steps) continue;
+        expected_input[arrival][j] += weights(i, j);
+        for (Step s = arrival; s < steps; ++s) ++expected_events[s];
+      }
+  TraceStdp::Parameters frozen;
+  frozen.nu_pre = 0;
+  frozen.nu_post = 0;
+  frozen.w_max = 1e4;
+  // Learning on/off per step: always off, always on, and switches with spikes in flight.
+  const std::vector<std::vector<int>> patterns{
+      {}, {0}, {4, 14, 20, 35}, {0, 2, 6, 7, 13, 19, 21, 34, 36}, {1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29}};
+  for (std::size_t pattern = 0; pattern < patterns.size(); ++pattern) {
+    Partition p({.dt_ms = kDt});
+    auto& source = p.add_population<SpikeListSource>("source", 3, spike_list(script));
+    auto& probe = p.add_population<InputProbe>("probe", 4);
+    auto& projection = p.connect(source, probe, "in", Dense{weights, delays_ms}, TraceStdp{frozen});
+    auto& in = p.monitor_state(probe, "in", all_of(probe));
+    bool learning = false;
+    for (Step s = 0; s < steps; ++s) {
+      for (int toggle : patterns[pattern])
+        if (toggle == s) learning = !learning;
+      p.set_learning(learning);
+      p.step();
+      for (Index j = 0; j < 4; ++j)
+        ASSERT_EQ(in.at(std::size_t(s), j), expected_input[s][j]) << "pattern " << pattern << ", step " << s << ", target " << j;
+      ASSERT_EQ(projection.events(), expected_events[s]) << "pattern " << pattern << ", step " << s;
+    }
+  }
+}
+
 }  // namespace

@@ -1,8 +1,10 @@
 #pragma once
 // A projection over a SynapseMatrix with a plasticity rule chosen at compile time, so that the
 // per-synapse work is inlined: no virtual call, allocation or branch on the rule per synapse.
+#include <algorithm>
 #include <concepts>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "neuroshard/core/error.hpp"
@@ -112,12 +114,21 @@ class MatrixProjection final : public ProjectionBase {
     const float* __restrict weight = matrix_.weights().data();
     const Index* __restrict target = matrix_.target_ids().data();
     const std::uint16_t* __restrict delay = matrix_.delays().data();
+    std::uint32_t* __restrict arriving = arrival_count_.data();
+    const std::size_t slot = static_cast<std::size_t>(now) & ring_mask_;
+    const std::size_t groups = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
+    const std::size_t before_wrap = std::min(groups, ring_mask_ + 1 - slot);
     for (Index s : source_.spikes()) {
       const std::uint32_t first = matrix_.row_begin(s), last = matrix_.row_end(s);
       for (std::uint32_t k = first; k < last; ++k)
         ring[(static_cast<std::size_t>(now + delay[k]) & ring_mask_) * n + target[k]] += weight[k];
-      events_ += last - first;
+      // Events count on arrival, as in learning mode: the size of each delay group goes to the
+      // slot of its arrival step (two contiguous passes around the ring's wrap).
+      const std::uint32_t* __restrict offset = matrix_.group_offsets(s).data();
+      for (std::size_t d = 0; d < before_wrap; ++d) arriving[slot + d] += offset[d + 1] - offset[d];
+      for (std::size_t d = before_wrap; d < groups; ++d) arriving[d - before_wrap] += offset[d + 1] - offset[d];
     }
+    events_ += std::exchange(arriving[slot], 0u);
     // Keep the list of in-flight spikes (needed only to switch back to learning): drop the ones
     // whose last synapse has arrived.
     while (head_ < in_flight_.size() && in_flight_[head_].emitted + matrix_.max_delay_steps() < now + 1) ++head_;
@@ -147,14 +158,18 @@ class MatrixProjection final : public ProjectionBase {
         std::size_t slots = 1;
         while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
         ring_.assign(slots * n, 0.f);
+        arrival_count_.assign(slots, 0);
         ring_mask_ = slots - 1;
       }
       for (std::size_t e = head_; e < in_flight_.size(); ++e)
-        for (std::uint32_t k = in_flight_[e].next; k < in_flight_[e].end; ++k)
-          ring_[(static_cast<std::size_t>(in_flight_[e].emitted + delay[k]) & ring_mask_) * n + matrix_.target(k)] +=
-              weight[k];
+        for (std::uint32_t k = in_flight_[e].next; k < in_flight_[e].end; ++k) {
+          const std::size_t slot = static_cast<std::size_t>(in_flight_[e].emitted + delay[k]) & ring_mask_;
+          ring_[slot * n + matrix_.target(k)] += weight[k];
+          ++arrival_count_[slot];
+        }
     } else {
       std::fill(ring_.begin(), ring_.end(), 0.f);
+      std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
       std::size_t kept = 0;
       for (std::size_t e = head_; e < in_flight_.size(); ++e) {
         InFlight spike = in_flight_[e];
@@ -174,6 +189,7 @@ class MatrixProjection final : public ProjectionBase {
   std::size_t head_ = 0;
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
+  std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot, static mode
   std::size_t ring_mask_ = 0;
 };
 

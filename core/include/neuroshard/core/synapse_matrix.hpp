@@ -35,6 +35,10 @@ class SynapseMatrix {
   std::uint32_t group_end(Index source, Step delay) const { return group_offset_[group_of(source, delay) + 1]; }
   std::uint32_t row_begin(Index source) const { return group_begin(source, 0); }
   std::uint32_t row_end(Index source) const { return group_offset_[group_of(source, 0) + stride()]; }
+  // The max_delay + 2 group boundaries of `source`: delay d is [offsets[d], offsets[d + 1]).
+  std::span<const std::uint32_t> group_offsets(Index source) const {
+    return {group_offset_.data() + group_of(source, 0), stride() + 1};
+  }
 
   // Synapse ids ending on `target`, ordered by source.
   std::span<const std::uint32_t> column(Index target) const {
