@@ -47,7 +47,7 @@ class ObjectReader {
     if (!v.is_array()) fail(field(key), "an array of strings", v);
     std::vector<std::string> out;
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_string()) fail(field(key) + fmt::format("[{}]", i), "a string", v[i]);
+      if (!v[i].is_string()) fail(fmt::format("field '{}[{}]'", join(key), i), "a string", v[i]);
       out.push_back(v[i].get<std::string>());
     }
     return out;

@@ -41,8 +41,8 @@ struct GraphGroup {
 
 struct NetworkGraph {
   std::string name;
-  std::vector<GraphPopulation> populations;
-  std::vector<GraphGroup> groups;
+  std::vector<GraphPopulation> populations{};
+  std::vector<GraphGroup> groups{};
 
   std::size_t add_population(GraphPopulation population);
   std::size_t population_index(const std::string& name) const;  // throws ParameterError naming the known ones

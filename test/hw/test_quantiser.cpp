@@ -1,0 +1,169 @@
+// The quantiser and its threshold clustering against values worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+#include "neuroshard/hw/quantiser.hpp"
+#include "neuroshard/hw/threshold_clustering.hpp"
+
+using namespace neuroshard;
+using namespace neuroshard::hw;
+
+namespace {
+
+// 2 inputs -> 3 excitatory with thresholds 10, 20, 30 mV; weights in mV per step.
+CurrentExpert small_current() {
+  CurrentExpert c;
+  c.name = "hand";
+  c.dt_ms = 0.2;
+  c.excitatory.du = 0.25;
+  c.excitatory.dv = 0.001999;
+  c.excitatory.thresholds = {10.0, 20.0, 30.0};
+  c.inhibitory.du = 0.25;
+  c.inhibitory.dv = 0.0199;
+  c.inhibitory.thresholds = {5.0};
+  c.input_weights.resize(2, 3);
+  c.input_weights << 0.5f, 0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
+  c.input_delay_steps = IntMatrix::Zero(2, 3);
+  c.excitatory_to_inhibitory = 1.0f;
+  c.inhibitory_to_excitatory = -0.5f;
+  return c;
+}
+
+ResourceProfile unlimited_thresholds() {
+  ResourceProfile p = builtin_profile("loihi1");
+  p.core.threshold_configurations = 0;
+  return p;
+}
+
+}  // namespace
+
+TEST(Quantiser, ScaleDecaysThresholdsAndWeightsByHand) {
+  const FixedExpert f = quantise(small_current(), unlimited_thresholds());
+  const auto& pe = f.report.populations[0];
+  // The largest threshold (30 mV) takes the largest mantissa: S = 131071 * 64 / 30 units per mV.
+  const double S = 131071.0 * 64.0 / 30.0;
+  EXPECT_NEAR(pe.scale_per_mv, S, 1e-6);
+  EXPECT_EQ(pe.scale_reason, "the largest threshold");
+  // 10 mV -> 43690.33 -> 43690, 20 -> 87380.67 -> 87381, 30 -> 131071.
+  EXPECT_EQ(f.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 87381, 131071}));
+  // du = round(0.25 * 4096) = 1024; dv = round(0.001999 * 4096) = round(8.188) = 8, 2.3 % too fast.
+  EXPECT_EQ(f.excitatory.du, 1024);
+  EXPECT_EQ(f.excitatory.dv, 8);
+  EXPECT_NEAR(pe.dv_relative_error, (8 / 4096.0 - 0.001999) / 0.001999, 1e-12);
+  // Input weights: 0.5 mV = 139809.07 units needs 2^(6+e) >= 548.3: e = 4, unit 1024 units.
+  EXPECT_EQ(f.input.exponent, 4);
+  EXPECT_EQ(f.input.mantissas(0, 0), 137);  // 136.53
+  EXPECT_EQ(f.input.mantissas(0, 1), 68);   // 68.27
+  EXPECT_EQ(f.input.mantissas(0, 2), 0);
+  EXPECT_EQ(f.input.mantissas(1, 0), 0);    // 0.27: a non-zero weight lost
+  EXPECT_EQ(f.input.mantissas(1, 1), 34);   // 34.13
+  EXPECT_EQ(f.input.mantissas(1, 2), 102);  // 102.4
+  EXPECT_EQ(f.report.groups[0].zeroed, 1u);
+  EXPECT_EQ(f.report.groups[0].sign_mode, "excitatory");
+  // Inhibition -0.5 mV = -139809.07 units: e = 4, mantissa -137 (inhibitory sign mode).
+  EXPECT_EQ(f.inhibitory_to_excitatory.exponent, 4);
+  EXPECT_EQ(f.inhibitory_to_excitatory.mantissa, -137);
+  EXPECT_EQ(f.report.groups[2].sign_mode, "inhibitory");
+  // Worst-case one-step input of the dense group: column 0, (137 + 0) * 1024.
+  EXPECT_EQ(f.report.groups[0].worst_case_step_input, std::max({137 + 0, 68 + 34, 0 + 102}) * 1024);
+}
+
+TEST(Quantiser, WeightRoundingModesAndBits) {
+  auto c = small_current();
+  QuantiserOptions floor{.weight_bits = 8, .rounding = WeightRounding::Floor};
+  const FixedExpert f = quantise(c, unlimited_thresholds(), floor);
+  EXPECT_EQ(f.input.mantissas(0, 0), 136);
+  EXPECT_EQ(f.input.mantissas(1, 2), 102);
+  // Floor moves negative weights away from zero: -136.53 -> -137; toward zero gives -136.
+  EXPECT_EQ(f.inhibitory_to_excitatory.mantissa, -137);
+  const FixedExpert t = quantise(c, unlimited_thresholds(), {.weight_bits = 8, .rounding = WeightRounding::TowardZero});
+  EXPECT_EQ(t.inhibitory_to_excitatory.mantissa, -136);
+  // 4 bits: the 4 low mantissa bits are dropped, values round to multiples of 16.
+  const FixedExpert four = quantise(c, unlimited_thresholds(), {.weight_bits = 4});
+  EXPECT_EQ(four.input.exponent, 4);
+  EXPECT_EQ(four.input.mantissas(0, 0), 144);  // 136.53 / 16 = 8.53 -> 9 -> 144
+  EXPECT_EQ(four.input.mantissas(1, 1), 32);   // 34.13 / 16 = 2.13 -> 2 -> 32
+  EXPECT_THROW(quantise(c, unlimited_thresholds(), {.weight_bits = 9}), ParameterError);
+}
+
+TEST(Quantiser, MixedSignLosesOneBitAndExponentMinusSevenIsNeverNeeded) {
+  auto c = small_current();
+  c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
+  const FixedExpert f = quantise(c, unlimited_thresholds());
+  EXPECT_EQ(f.report.groups[0].sign_mode, "mixed");
+  EXPECT_EQ(f.input.mantissas(0, 0), 136);   // 136.53 / 2 = 68.27 -> 68 -> 136
+  EXPECT_EQ(f.input.mantissas(0, 1), -68);
+
+  c = small_current();
+  c.input_weights *= 1e-6f;  // tiny weights: the exponent stops at -6, mantissas just get small
+  const FixedExpert tiny = quantise(c, unlimited_thresholds());
+  EXPECT_EQ(tiny.input.exponent, -6);
+  EXPECT_EQ(tiny.input.mantissas(0, 0), 0);  // 0.14 units
+}
+
+TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {
+  auto c = small_current();
+  c.inhibitory.thresholds = {60.0};
+  c.inhibitory.bias = -0.2985;
+  c.inhibitory.v_min = -40.0;
+  c.inhibitory.v_init = -40.0;
+  const FixedExpert f = quantise(c, unlimited_thresholds());
+  const auto& pi = f.report.populations[1];
+  // The threshold sets the scale (8388544 / 60 < 8388607 / 40 per mV); Loihi 1's floor must be
+  // -(2^k - 1), so the scale drops to (2^22 - 1) / 40 and the floor is exactly -40 mV.
+  EXPECT_NEAR(pi.scale_per_mv, (std::ldexp(1.0, 22) - 1) / 40.0, 1e-9);
+  EXPECT_NE(pi.scale_reason.find("the largest threshold, lowered so that v_min is -(2^22 - 1)"), std::string::npos)
+      << pi.scale_reason;
+  EXPECT_EQ(f.inhibitory.v_min, -((1 << 22) - 1));
+  EXPECT_NEAR(pi.v_min_mv, -40.0, 1e-9);
+  EXPECT_EQ(f.inhibitory.v_init, -((1 << 22) - 1));
+  EXPECT_EQ(f.inhibitory.threshold_mantissas, (std::vector<std::int32_t>{98304}));  // 98303.98
+  // Bias: -0.2985 mV = -31299.99 units: exponent 3, mantissa -3912 (x 8 = -31296).
+  EXPECT_EQ(f.inhibitory.bias_exponent, 3);
+  EXPECT_EQ(f.inhibitory.bias_mantissa, -3912);
+  EXPECT_NEAR(pi.bias_error_mv, (-31296 - c.inhibitory.bias * pi.scale_per_mv) / pi.scale_per_mv, 1e-9);
+
+  // Without the power-of-two restriction the floor is rounded in the threshold's scale.
+  ResourceProfile p2 = unlimited_thresholds();
+  p2.neurons.v_min_power_of_two = false;
+  const FixedExpert g = quantise(c, p2);
+  EXPECT_NEAR(g.report.populations[1].scale_per_mv, 8388544 / 60.0, 1e-9);
+  EXPECT_EQ(g.inhibitory.v_min, -5592363);  // -5592362.67
+}
+
+TEST(Quantiser, ThresholdConfigurationLimitClustersPerCore) {
+  ResourceProfile p = builtin_profile("loihi1");
+  p.core.threshold_configurations = 2;
+  const FixedExpert f = quantise(small_current(), p);
+  // Mantissas 43690, 87381, 131071 in 2 levels: {43690} and {87381, 131071} (the closer pair),
+  // whose mean is 109226.
+  EXPECT_EQ(f.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 109226, 109226}));
+  const auto& t = f.report.populations[0].thresholds;
+  EXPECT_FALSE(t.representable);
+  EXPECT_EQ(t.distinct_float, 3u);
+  EXPECT_EQ(t.distinct_fixed, 2u);
+  EXPECT_NE(t.fallback.find("2 best levels"), std::string::npos) << t.fallback;
+  EXPECT_NEAR(t.max_abs_error_mv, 21845.0 * 64 / f.report.populations[0].scale_per_mv, 1e-3);
+
+  // On separate cores each core's thresholds fit: nothing is lost.
+  const std::vector<std::int32_t> cores{0, 0, 1};
+  const FixedExpert split = quantise(small_current(), p, {}, cores);
+  EXPECT_EQ(split.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 87381, 131071}));
+  EXPECT_TRUE(split.report.populations[0].thresholds.representable);
+
+  // The split policy refuses to cluster.
+  EXPECT_THROW(quantise(small_current(), p, {.thresholds = ThresholdPolicy::SplitCores}), ParameterError);
+}
+
+TEST(ThresholdClustering, OptimalOneDimensionalLevels) {
+  const std::vector<std::int32_t> v{1, 2, 3, 10, 11, 12, 50};
+  EXPECT_EQ(cluster_levels(v, 3), (std::vector<std::int32_t>{2, 2, 2, 11, 11, 11, 50}));
+  EXPECT_EQ(cluster_levels(v, 7), v);
+  EXPECT_EQ(cluster_levels(v, 1), (std::vector<std::int32_t>(7, 13)));  // mean 89 / 7 = 12.7
+  // Multiplicities weigh: three 0s and one 9 in one cluster give 2 (2.25 rounded).
+  EXPECT_EQ(cluster_levels(std::vector<std::int32_t>{0, 0, 0, 9, 100}, 2), (std::vector<std::int32_t>{2, 2, 2, 2, 100}));
+  EXPECT_EQ(distinct_count(v), 7u);
+  EXPECT_THROW(cluster_levels(v, 0), ParameterError);
+}
