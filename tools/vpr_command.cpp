@@ -27,6 +27,7 @@ struct VprOptions {
   std::string config;
   std::string out;
   std::string data_root;
+  std::string experts;
   int threads = -1;
   bool no_progress = false;
 };
@@ -43,7 +44,7 @@ void run_stage(const std::string& stage, const VprOptions& options) {
   auto bar = std::make_shared<ProgressBar>(!options.no_progress);
   ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
     bar->update(s, done, total);
-  });
+  }, options.experts);
   if (stage == "run") pipeline.run();
   if (stage == "train") pipeline.train();
   if (stage == "record") pipeline.record();
@@ -75,6 +76,8 @@ void add_vpr_command(CLI::App& app, bool& verbose) {
     command->add_option("--out", options->out, "Output folder (default: neuroshard-out/<protocol>)");
     command->add_option("--data-root", options->data_root, "Folder the configuration's data paths are relative to")
         ->check(CLI::ExistingDirectory);
+    command->add_option("--experts", options->experts,
+                        "Folder of trained experts (default: OUT/experts); experts trained once serve every test-time variant");
     command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
     command->add_flag("--no-progress", options->no_progress, "No progress bar");
     command->add_flag("--verbose,-v", verbose, "More log output");

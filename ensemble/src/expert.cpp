@@ -11,7 +11,7 @@ ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::
   model.first_place = first_place;
   model.places = places;
   model.seed = seed;
-  model.config_hash = config.hash();
+  model.config_hash = config.training_hash();
   const auto n_in = static_cast<Eigen::Index>(config.inputs), n_e = static_cast<Eigen::Index>(config.excitatory);
   RandomStream weights(seed, {block, 0x57});  // "W"
   RandomStream delays(seed, {block, 0x44});   // "D"

@@ -6,7 +6,7 @@ namespace neuroshard::ensemble {
 
 std::string_view to_string(ThetaAtTest value) { return value == ThetaAtTest::Learned ? "learned" : "mean"; }
 
-std::string ExpertConfig::describe() const {
+std::string ExpertConfig::describe_training() const {
   const auto& e = exc;
   const auto& i = inh;
   const auto& s = stdp;
@@ -16,24 +16,34 @@ std::string ExpertConfig::describe() const {
       "inh=[{} {} {} {} {} {} {} {} {} {} {}] "
       "stdp=[{} {} {} {} {} {} {} {}] w_ei={} w_ie={} w0={} max_delay_ms={} "
       "stimulus_ms={} rest_ms={} initial_rest_ms={} intensity={} epochs={} assignment_epochs={} "
-      "normalisation_total={} renormalise_after_training={} theta_at_test={}",
+      "normalisation_total={}",
       inputs, excitatory, dt_ms, e.e_rest_mv, e.v_reset_mv, e.v_thresh_mv, e.theta_offset_mv, e.e_exc_mv, e.e_inh_mv,
       e.tau_m_ms, e.tau_ge_ms, e.tau_gi_ms, e.refractory_ms, e.v_init_mv, e.theta_init_mv, e.theta_plus_mv,
       e.tau_theta_ms, e.timer_rate, e.timer_threshold_ms, static_cast<int>(e.conductances), i.e_rest_mv, i.v_reset_mv,
       i.v_thresh_mv, i.e_exc_mv, i.e_inh_mv, i.tau_m_ms, i.tau_ge_ms, i.tau_gi_ms, i.refractory_ms, i.v_init_mv,
       static_cast<int>(i.conductances), s.tau_pre_ms, s.tau_post1_ms, s.tau_post2_ms, s.nu_pre, s.nu_post, s.w_min,
       s.w_max, static_cast<int>(s.pre_sign), w_exc_to_inh, w_inh_to_exc, initial_weight_scale, max_delay_ms,
-      stimulus_ms, rest_ms, initial_rest_ms, intensity, epochs, assignment_epochs, normalisation_total,
-      renormalise_after_training, to_string(theta_at_test));
+      stimulus_ms, rest_ms, initial_rest_ms, intensity, epochs, assignment_epochs, normalisation_total);
 }
 
-std::uint64_t ExpertConfig::hash() const {
+std::string ExpertConfig::describe() const {
+  return fmt::format("{} renormalise_after_training={} theta_at_test={}", describe_training(),
+                     renormalise_after_training, to_string(theta_at_test));
+}
+
+namespace {
+std::uint64_t fnv1a(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : describe()) {
+  for (unsigned char c : text) {
     h ^= c;
     h *= 0x100000001b3ull;
   }
   return h;
 }
+}  // namespace
+
+std::uint64_t ExpertConfig::training_hash() const { return fnv1a(describe_training()); }
+
+std::uint64_t ExpertConfig::hash() const { return fnv1a(describe()); }
 
 }  // namespace neuroshard::ensemble

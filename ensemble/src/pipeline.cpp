@@ -101,14 +101,17 @@ std::size_t own_place_recall(const ExpertModel& model, const SpikeCounts& querie
 
 }  // namespace
 
-VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress)
-    : config_(std::move(config)), out_(std::move(out)), progress_(std::move(progress)) {
+VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress, fs::path experts)
+    : config_(std::move(config)),
+      out_(std::move(out)),
+      experts_(experts.empty() ? out_ / "experts" : std::move(experts)),
+      progress_(std::move(progress)) {
   std::size_t index = 0;
   for (const PlaceBlock& b : place_blocks(config_.calibration.first, config_.calibration.last, config_.block_size))
     blocks_.push_back({index++, {b.first, b.last}, true});
   for (const PlaceBlock& b : place_blocks(config_.test.first, config_.test.last, config_.block_size))
     blocks_.push_back({index++, {b.first, b.last}, false});
-  fs::create_directories(out_ / "experts");
+  fs::create_directories(experts_);
   fs::create_directories(out_ / "counts");
 }
 
@@ -142,7 +145,7 @@ void VprPipeline::load_data() {
 }
 
 fs::path VprPipeline::expert_file(const Block& b) const {
-  return out_ / "experts" / fmt::format("expert-{:04d}.nsx", b.index);
+  return experts_ / fmt::format("expert-{:04d}.nsx", b.index);
 }
 fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
   return out_ / "counts" / fmt::format("{}-{:04d}.nsc", pass, b.index);
@@ -163,7 +166,7 @@ void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
 void VprPipeline::train() {
   load_data();
   const auto start = Clock::now();
-  const std::uint64_t hash = config_.expert.hash();
+  const std::uint64_t hash = config_.expert.training_hash();
   std::vector<const Block*> pending;
   for (const Block& b : blocks_) {
     if (fs::exists(expert_file(b)))
@@ -198,7 +201,7 @@ std::vector<ExpertModel> VprPipeline::load_experts(bool calibration) const {
       if (!fs::exists(expert_file(b)))
         throw DataError(fmt::format("expert {} is missing ({}); run the train stage first", b.index,
                                     expert_file(b).string()));
-      experts.push_back(load_expert(expert_file(b), config_.expert.hash()));
+      experts.push_back(load_expert(expert_file(b), config_.expert.training_hash()));
     }
   return experts;
 }
@@ -311,11 +314,11 @@ void VprPipeline::evaluate() {
     // The earlier single network: one excitatory neuron per place, trained on every test place.
     ExpertConfig single = config_.expert;
     single.excitatory = n;
-    const fs::path file = out_ / "experts" / "single-snn.nsx";
+    const fs::path file = experts_ / "single-snn.nsx";
     const Block whole{1'000'000, config_.test, false};
     ExpertModel model;
     if (fs::exists(file)) {
-      model = load_expert(file, single.hash());
+      model = load_expert(file, single.training_hash());
     } else {
       PlaceImages references;
       for (const auto& traverse : data_->references) references.emplace_back(traverse.data() + config_.test.first, n);

@@ -8,6 +8,11 @@ namespace neuroshard::ensemble {
 
 ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model) {
   ExpertModel result = model;
+  if (config.renormalise_after_training)
+    for (Eigen::Index j = 0; j < result.weights.cols(); ++j) {
+      const double sum = result.weights.col(j).cast<double>().sum();
+      if (sum > 0) result.weights.col(j) = (result.weights.col(j).cast<double>() * (config.normalisation_total / sum)).cast<float>();
+    }
   if (config.theta_at_test == ThetaAtTest::Mean && !model.theta_mv.empty()) {
     const double mean = std::accumulate(model.theta_mv.begin(), model.theta_mv.end(), 0.0) /
                         static_cast<double>(model.theta_mv.size());

@@ -42,7 +42,6 @@ ExpertModel train_expert(const ExpertConfig& config, ExpertModel model, const Pl
         if (progress) progress(++done, total);
       }
   }
-  if (config.renormalise_after_training) network.normalise_weights();
   model.weights = network.weights();
   model.theta_mv = network.theta_mv();
   model.assignment = assign_neurons(counts);

@@ -39,13 +39,17 @@ struct ExpertConfig {
   int assignment_epochs = 5;
   double normalisation_total = 78.0;
 
-  // Variants (defaults reproduce the reference implementation).
+  // Test-time variants (defaults reproduce the reference implementation). They transform a
+  // trained expert before it answers, so the same trained experts serve every variant.
   bool renormalise_after_training = false;  // rescale each neuron's input weights to the total once more
   ThetaAtTest theta_at_test = ThetaAtTest::Learned;
 
-  // Stable hash of every field above (FNV-1a over a canonical text form).
+  // Stable hashes (FNV-1a over a canonical text form): of what shapes training (stored in every
+  // trained expert), and of everything (stored with recorded spike counts).
+  std::uint64_t training_hash() const;
   std::uint64_t hash() const;
-  std::string describe() const;  // the canonical text form
+  std::string describe_training() const;
+  std::string describe() const;
 };
 
 std::string_view to_string(ThetaAtTest value);

@@ -26,7 +26,10 @@ using StageProgress = std::function<void(const std::string& stage, std::size_t d
 
 class VprPipeline {
  public:
-  VprPipeline(ProtocolConfig config, std::filesystem::path out, StageProgress progress = {});
+  // Trained experts live in `experts` (default OUT/experts): experts trained once serve every
+  // test-time variant.
+  VprPipeline(ProtocolConfig config, std::filesystem::path out, StageProgress progress = {},
+              std::filesystem::path experts = {});
   ~VprPipeline();
 
   void train();
@@ -59,6 +62,7 @@ class VprPipeline {
 
   ProtocolConfig config_;
   std::filesystem::path out_;
+  std::filesystem::path experts_;
   StageProgress progress_;
   std::unique_ptr<Data> data_;
   std::vector<Block> blocks_;
