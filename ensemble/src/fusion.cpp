@@ -1,5 +1,7 @@
 #include "neuroshard/ensemble/fusion.hpp"
 
+#include <cmath>
+
 namespace neuroshard::ensemble {
 
 std::vector<std::uint32_t> place_activity(const SpikeCounts& record) {
@@ -9,8 +11,18 @@ std::vector<std::uint32_t> place_activity(const SpikeCounts& record) {
   return activity;
 }
 
+std::string_view to_string(FusionRule rule) {
+  switch (rule) {
+    case FusionRule::MeanCount: return "mean-count";
+    case FusionRule::InverseActivity: return "inverse-activity";
+    default: return "per-expert-normalised";
+  }
+}
+
 FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place, std::size_t places,
-                 std::uint32_t theta_h) {
+                 std::uint32_t theta_h, FusionRule rule, std::size_t recorded_places) {
+  if (rule == FusionRule::InverseActivity && recorded_places == 0)
+    fail_parameter("inverse-activity fusion needs the number of recorded places, got 0");
   if (experts.empty()) fail_parameter("fusion needs at least one expert");
   const Eigen::Index queries = experts.front().queries->rows();
   FusedScores fused{Eigen::MatrixXd::Zero(queries, static_cast<Eigen::Index>(places)),
@@ -28,16 +40,25 @@ FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place
     std::vector<double> assigned(model.places, 0.0);
     for (std::int32_t place : model.assignment)
       if (place != kUnassigned) assigned[static_cast<std::size_t>(place)] += 1.0;
+    std::vector<double> weight(model.assignment.size(), 1.0);
+    if (rule == FusionRule::InverseActivity)
+      for (std::size_t e = 0; e < weight.size(); ++e)
+        weight[e] = std::log(static_cast<double>(recorded_places + 1) / static_cast<double>(expert.activity[e] + 1));
     const Eigen::Index offset = static_cast<Eigen::Index>(model.first_place - first_place);
     for (Eigen::Index q = 0; q < queries; ++q) {
+      double total = 0.0;
       for (std::size_t e = 0; e < model.assignment.size(); ++e) {
         const std::uint16_t count = counts(q, static_cast<Eigen::Index>(e));
         if (count == 0) continue;
         fused.silent[static_cast<std::size_t>(q)] = false;
         const std::int32_t place = model.assignment[e];
         if (place == kUnassigned || (theta_h > 0 && expert.activity[e] >= theta_h)) continue;
-        fused.scores(q, offset + place) += count / assigned[static_cast<std::size_t>(place)];
+        const double score = weight[e] * count / assigned[static_cast<std::size_t>(place)];
+        fused.scores(q, offset + place) += score;
+        total += score;
       }
+      if (rule == FusionRule::PerExpertNormalised && total > 0.0)
+        fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)) /= total;
     }
   }
   return fused;

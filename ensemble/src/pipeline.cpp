@@ -99,6 +99,18 @@ std::size_t own_place_recall(const ExpertModel& model, const SpikeCounts& querie
   return static_cast<std::size_t>(e.p_at_100r * static_cast<double>(model.places) + 0.5);
 }
 
+// The non-default variants of a configuration, for method names ("" for the reference).
+std::string variant_tag(const ProtocolConfig& c) {
+  std::vector<std::string> tags;
+  if (c.expert.stdp.pre_sign == models::PreTermSign::Depress) tags.push_back("depressing pre term");
+  if (c.expert.renormalise_after_training) tags.push_back("renormalised");
+  if (c.expert.theta_at_test == ThetaAtTest::Mean) tags.push_back("mean theta");
+  if (c.fusion != FusionRule::MeanCount) tags.push_back(std::string(to_string(c.fusion)) + " fusion");
+  std::string out;
+  for (const auto& t : tags) out += ", " + t;
+  return out;
+}
+
 }  // namespace
 
 VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress, fs::path experts)
@@ -253,7 +265,8 @@ void VprPipeline::calibrate() {
   json curve = json::array();
   double best = -1.0;
   for (std::uint32_t theta : config_.theta_h_grid) {
-    const FusedScores fused = fuse(answers, config_.calibration.first, config_.calibration.size(), theta);
+    const FusedScores fused =
+        fuse(answers, config_.calibration.first, config_.calibration.size(), theta, config_.fusion, config_.calibration.size());
     const double p = ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r;
     curve.push_back({{"theta_h", theta}, {"p_at_100r", p}});
     if (p > best) {
@@ -261,7 +274,17 @@ void VprPipeline::calibrate() {
       theta_h_ = theta;
     }
   }
-  const json result = {{"theta_h", theta_h_},
+  json per_expert = json::array();
+  for (std::size_t i = 0; i < experts.size(); ++i) {
+    std::size_t silent = 0;
+    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.calibration.first, 0, silent);
+    per_expert.push_back({{"expert", experts[i].block},
+                          {"first_place", experts[i].first_place},
+                          {"own_places_r1_kept", double(kept) / double(experts[i].places)},
+                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(config_.calibration.size())},
+                          {"mean_spikes_per_record_image", record[i].cast<double>().sum() / double(config_.calibration.size())}});
+  }
+  const json result = {{"theta_h", theta_h_}, {"fusion", to_string(config_.fusion)}, {"experts", per_expert},
                        {"p_at_100r", best},
                        {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid, "
                                                  "first of equals",
@@ -294,14 +317,15 @@ void VprPipeline::evaluate() {
   std::vector<Scored> methods;
   const TunedParameter theta_param{"theta_h", theta_h_, calibration.at("chosen_on").get<std::string>()};
   {
-    FusedScores kept = fuse(answers, config_.test.first, n, 0);
-    methods.push_back({"ensemble-snn (hyperactive kept)", std::move(kept.scores), std::move(kept.silent),
+    FusedScores kept = fuse(answers, config_.test.first, n, 0, config_.fusion, n);
+    const std::string tag = variant_tag(config_);
+    methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", std::move(kept.scores), std::move(kept.silent),
                        {{"theta_h", 0, "disabled"}}});
-    FusedScores reg = fuse(answers, config_.test.first, n, theta_h_);
+    FusedScores reg = fuse(answers, config_.test.first, n, theta_h_, config_.fusion, n);
     for (int length : config_.sequence_lengths)
-      methods.push_back({fmt::format("ensemble-snn (regularised) + sequence L={}", length), sequence_scores(reg.scores, length),
+      methods.push_back({fmt::format("ensemble-snn (regularised{}) + sequence L={}", tag, length), sequence_scores(reg.scores, length),
                          sequence_silent(reg.silent, length), {theta_param, {"sequence_length", length, "reported"}}});
-    methods.insert(methods.begin() + 1, Scored{"ensemble-snn (regularised)", std::move(reg.scores), std::move(reg.silent), {theta_param}});
+    methods.insert(methods.begin() + 1, Scored{"ensemble-snn (regularised" + tag + ")", std::move(reg.scores), std::move(reg.silent), {theta_param}});
   }
   if (config_.sad) {
     const std::vector<PlaceImage> refs(data_->references.front().begin() + static_cast<std::ptrdiff_t>(config_.test.first),
@@ -378,7 +402,7 @@ void VprPipeline::evaluate() {
   json test_curve = json::array();
   const GroundTruth truth = GroundTruth::index_aligned(n, n, config_.tolerance);
   for (std::uint32_t theta : config_.theta_h_grid) {
-    const FusedScores fused = fuse(answers, config_.test.first, n, theta);
+    const FusedScores fused = fuse(answers, config_.test.first, n, theta, config_.fusion, n);
     test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
   }
   const json diagnostics = {{"theta_h", theta_h_}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},

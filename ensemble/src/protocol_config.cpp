@@ -266,6 +266,16 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
   if (auto reg = top.table("regularisation")) {
     c.theta_h_grid = read_list<std::uint32_t>(*reg, "theta_h_grid", c.theta_h_grid, 0, 1000000);
     if (c.theta_h_grid.empty()) reg->fail_field("theta_h_grid", "is empty, expected at least one value");
+    const auto fusion = reg->get<std::string>("fusion", "mean-count");
+    if (fusion == "mean-count")
+      c.fusion = FusionRule::MeanCount;
+    else if (fusion == "inverse-activity")
+      c.fusion = FusionRule::InverseActivity;
+    else if (fusion == "per-expert-normalised")
+      c.fusion = FusionRule::PerExpertNormalised;
+    else
+      reg->fail_field("fusion", fmt::format("is '{}', expected 'mean-count' (reference), 'inverse-activity' or "
+                                            "'per-expert-normalised'", fusion));
     reg->finish();
   }
   if (auto ev = top.table("evaluation")) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "neuroshard/ensemble/expert.hpp"
@@ -28,8 +29,20 @@ struct FusedScores {
   std::vector<bool> silent;  // queries with no spike in any expert
 };
 
+// How counts become scores (the reference is MeanCount; the others are named variants).
+enum class FusionRule {
+  MeanCount,            // sum of assigned counts / assigned neurons (the reference)
+  InverseActivity,      // each count weighted by log(R / h_e), R = recorded places: neurons that fire
+                        // everywhere say little (a soft form of removing hyperactive neurons)
+  PerExpertNormalised,  // each expert's scores for a query divided by that expert's total count, so
+                        // that no expert wins by being more excitable than the others
+};
+
+std::string_view to_string(FusionRule rule);
+
 // theta_h = 0 keeps every neuron. Places are [first_place, first_place + places).
+// recorded_places is R, the number of images of the record pass (InverseActivity only).
 FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place, std::size_t places,
-                 std::uint32_t theta_h);
+                 std::uint32_t theta_h, FusionRule rule = FusionRule::MeanCount, std::size_t recorded_places = 0);
 
 }  // namespace neuroshard::ensemble

@@ -10,6 +10,7 @@
 
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/expert_config.hpp"
+#include "neuroshard/ensemble/fusion.hpp"
 
 namespace neuroshard::ensemble {
 
@@ -49,6 +50,7 @@ struct ProtocolConfig {
 
   ExpertConfig expert;
   std::vector<std::uint32_t> theta_h_grid{0, 5, 10, 20, 40, 60, 80, 100, 120, 140, 160, 180, 200};
+  FusionRule fusion = FusionRule::MeanCount;
   std::vector<int> sequence_lengths{2, 4, 6, 10};
   bool sad = true;         // the SAD baseline on identical input
   bool single_snn = false;  // the single non-modular SNN baseline (one neuron per place)
