@@ -59,6 +59,7 @@ class Table {
   }
   const json& raw(const std::string& key) {
     used_.insert(key);
+    if (!node_.contains(key)) fail_field(key, "is missing");
     return node_.at(key);
   }
   bool has(const std::string& key) const { return node_.contains(key); }
@@ -88,6 +89,9 @@ class Table {
         if (!value.is_boolean()) fail_field(key, fmt::format("is {}, expected true or false", value.dump()));
       } else if constexpr (std::is_integral_v<T>) {
         if (!value.is_number_integer()) fail_field(key, fmt::format("is {}, expected an integer", value.dump()));
+        // A negative number must not wrap around into a huge unsigned one.
+        if (std::is_unsigned_v<T> && !value.is_number_unsigned())
+          fail_field(key, fmt::format("is {}, expected a non-negative integer", value.dump()));
       } else if constexpr (std::is_floating_point_v<T>) {
         if (!value.is_number()) fail_field(key, fmt::format("is {}, expected a number", value.dump()));
       } else if constexpr (std::is_same_v<T, std::string>) {

@@ -1,0 +1,492 @@
+// Protocol configurations: every field read and validated, every mistake a user can make answered
+// by a ConfigError that names the file and the field, in TOML and JSON alike; the shipped
+// configurations load.
+#include "neuroshard/ensemble/protocol_config.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace neuroshard::ensemble {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfigs = fs::path(NEUROSHARD_FIXTURES) / ".." / ".." / "configs";
+
+// A complete configuration touching every table; tests replace or add lines.
+const std::string kFull = R"(protocol = "corridor"
+seed = 7
+threads = 2
+
+[data]
+root = "data"
+reference = { folder = "corridor/ref", pattern = "*.jpg" }
+query = { folder = "corridor/query", pattern = "*.jpg" }
+
+[places]
+calibration = [0, 25]
+test = [25, 111]
+block_size = 20
+
+[ground_truth]
+tolerance = 2
+also_tolerance = 0
+
+[network]
+excitatory = 50
+tau_ge_ms = 2.0
+tau_gi_ms = 3.0
+theta_plus_mv = 0.1
+tau_theta_ms = 1e6
+nu_pre = 0.001
+nu_post = 0.02
+pre_sign = "depress"
+w_exc_to_inh = 9.5
+w_inh_to_exc = 16.0
+dt_ms = 0.5
+
+[training]
+epochs = 4
+assignment_epochs = 2
+stimulus_ms = 300
+rest_ms = 100
+initial_rest_ms = 200
+intensity = 2.0
+normalisation_total = 70.0
+
+[variants]
+renormalise_after_training = true
+theta_at_test = "mean"
+
+[regularisation]
+theta_h_grid = [0, 3, 9]
+fusion = "inverse-activity"
+
+[evaluation]
+sequence_lengths = [2, 5]
+sad = false
+single_snn = true
+)";
+
+ProtocolConfig parse(const std::string& text, const std::string& format = "toml") {
+  return parse_protocol_config(text, format, "cfg." + format, "/base");
+}
+
+// Replaces the first occurrence of `from` (which must be there) by `to`.
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) ADD_FAILURE() << "'" << from << "' is not in the configuration";
+  else text.replace(at, from.size(), to);
+  return text;
+}
+
+// Inserts `line` right after the header line `table` ("" for the top level).
+std::string with_line(const std::string& table, const std::string& line) {
+  if (table.empty()) return line + "\n" + kFull;
+  return edited(kFull, table + "\n", table + "\n" + line + "\n");
+}
+
+// The message of the ConfigError thrown for `text`; fails the test when it loads.
+std::string error_of(const std::string& text, const std::string& format = "toml") {
+  try {
+    parse(text, format);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the configuration loaded:\n" << text;
+  return {};
+}
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+TEST(ProtocolConfig, ReadsEveryField) {
+  const ProtocolConfig c = parse(kFull);
+  EXPECT_EQ(c.protocol, "corridor");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.threads, 2u);
+  EXPECT_EQ(c.data_root, fs::path("/base/data"));
+  ASSERT_EQ(c.references.size(), 1u);
+  EXPECT_EQ(c.references[0].folder, fs::path("corridor/ref"));
+  EXPECT_EQ(c.references[0].pattern, "*.jpg");
+  EXPECT_TRUE(c.references[0].list.empty());
+  EXPECT_EQ(c.query.folder, fs::path("corridor/query"));
+  EXPECT_FALSE(c.frame_filter.has_value());
+  EXPECT_EQ(c.calibration.first, 0u);
+  EXPECT_EQ(c.calibration.last, 25u);
+  EXPECT_EQ(c.test.first, 25u);
+  EXPECT_EQ(c.test.last, 111u);
+  EXPECT_EQ(c.test.size(), 86u);
+  EXPECT_EQ(c.block_size, 20u);
+  EXPECT_EQ(c.tolerance, 2u);
+  ASSERT_TRUE(c.also_tolerance.has_value());
+  EXPECT_EQ(*c.also_tolerance, 0u);
+
+  const ExpertConfig& e = c.expert;
+  EXPECT_EQ(e.excitatory, 50u);
+  EXPECT_EQ(e.exc.tau_ge_ms, 2.0);
+  EXPECT_EQ(e.exc.tau_gi_ms, 3.0);
+  EXPECT_EQ(e.inh.tau_ge_ms, 2.0);  // the inhibitory neurons share the synaptic time constants
+  EXPECT_EQ(e.inh.tau_gi_ms, 3.0);
+  EXPECT_EQ(e.exc.theta_plus_mv, 0.1);
+  EXPECT_EQ(e.exc.tau_theta_ms, 1e6);
+  EXPECT_EQ(e.stdp.nu_pre, 0.001);
+  EXPECT_EQ(e.stdp.nu_post, 0.02);
+  EXPECT_EQ(e.stdp.pre_sign, models::PreTermSign::Depress);
+  EXPECT_EQ(e.w_exc_to_inh, 9.5f);
+  EXPECT_EQ(e.w_inh_to_exc, 16.0f);
+  EXPECT_EQ(e.dt_ms, 0.5);
+  EXPECT_EQ(e.epochs, 4);
+  EXPECT_EQ(e.assignment_epochs, 2);
+  EXPECT_EQ(e.stimulus_ms, 300.0);
+  EXPECT_EQ(e.rest_ms, 100.0);
+  EXPECT_EQ(e.initial_rest_ms, 200.0);
+  EXPECT_EQ(e.intensity, 2.0);
+  EXPECT_EQ(e.normalisation_total, 70.0);
+  EXPECT_TRUE(e.renormalise_after_training);
+  EXPECT_EQ(e.theta_at_test, ThetaAtTest::Mean);
+  EXPECT_EQ(c.theta_h_grid, (std::vector<std::uint32_t>{0, 3, 9}));
+  EXPECT_EQ(c.fusion, FusionRule::InverseActivity);
+  EXPECT_EQ(c.sequence_lengths, (std::vector<int>{2, 5}));
+  EXPECT_FALSE(c.sad);
+  EXPECT_TRUE(c.single_snn);
+}
+
+TEST(ProtocolConfig, OptionalTablesKeepTheReferenceDefaults) {
+  const ProtocolConfig c = parse(R"(protocol = "p"
+[data]
+reference = { folder = "r" }
+query = { list = "q.txt" }
+[places]
+calibration = [0, 5]
+test = [5, 9]
+)");
+  const ExpertConfig reference;
+  EXPECT_EQ(c.seed, 0u);
+  EXPECT_EQ(c.threads, 0u);
+  EXPECT_EQ(c.data_root, fs::path("/base/."));
+  EXPECT_EQ(c.references[0].pattern, "*");
+  EXPECT_EQ(c.query.list, fs::path("q.txt"));
+  EXPECT_TRUE(c.query.folder.empty());
+  EXPECT_EQ(c.block_size, 25u);
+  EXPECT_EQ(c.tolerance, 0u);
+  EXPECT_FALSE(c.also_tolerance.has_value());
+  EXPECT_EQ(c.expert.hash(), reference.hash());
+  EXPECT_EQ(c.theta_h_grid, ProtocolConfig{}.theta_h_grid);
+  EXPECT_EQ(c.fusion, FusionRule::MeanCount);
+  EXPECT_EQ(c.sequence_lengths, ProtocolConfig{}.sequence_lengths);
+  EXPECT_TRUE(c.sad);
+  EXPECT_FALSE(c.single_snn);
+}
+
+TEST(ProtocolConfig, SeveralReferenceTraversesAndAFrameFilter) {
+  std::string text = edited(kFull, R"(reference = { folder = "corridor/ref", pattern = "*.jpg" })",
+                            R"(reference = [{ folder = "a" }, { list = "b.txt" }])");
+  text = edited(text, "[places]", "frame_filter = \"filter.txt\"\n[places]");
+  const ProtocolConfig c = parse(text);
+  ASSERT_EQ(c.references.size(), 2u);
+  EXPECT_EQ(c.references[0].folder, fs::path("a"));
+  EXPECT_EQ(c.references[1].list, fs::path("b.txt"));
+  ASSERT_TRUE(c.frame_filter.has_value());
+  EXPECT_EQ(*c.frame_filter, fs::path("filter.txt"));
+}
+
+TEST(ProtocolConfig, DataRootAbsoluteRelativeAndOverridden) {
+  EXPECT_EQ(parse(edited(kFull, R"(root = "data")", R"(root = "/elsewhere")")).data_root, fs::path("/elsewhere"));
+  EXPECT_EQ(parse_protocol_config(kFull, "toml", "cfg.toml", "/base", fs::path("/override")).data_root,
+            fs::path("/override"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Unknown fields: a misspelt name must never be ignored, at any level.
+
+struct UnknownField {
+  std::string table;  // header line after which the stray field goes ("" for the top level)
+  std::string line;
+  std::string named;  // how the message names it
+};
+
+class UnknownFields : public ::testing::TestWithParam<UnknownField> {};
+
+TEST_P(UnknownFields, AreNamedWithTheirTable) {
+  const UnknownField& p = GetParam();
+  const std::string message = error_of(with_line(p.table, p.line));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "unknown field '" + p.named + "'");
+  EXPECT_CONTAINS(message, "expected one of");
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryTable, UnknownFields,
+                         ::testing::Values(UnknownField{"", "sede = 1", "sede"},
+                                           UnknownField{"[data]", "rooot = \"x\"", "data.rooot"},
+                                           UnknownField{"[places]", "blocksize = 3", "places.blocksize"},
+                                           UnknownField{"[ground_truth]", "tolerence = 1", "ground_truth.tolerence"},
+                                           UnknownField{"[network]", "excitatroy = 3", "network.excitatroy"},
+                                           UnknownField{"[training]", "epoch = 3", "training.epoch"},
+                                           UnknownField{"[variants]", "theta = \"mean\"", "variants.theta"},
+                                           UnknownField{"[regularisation]", "grid = [1]", "regularisation.grid"},
+                                           UnknownField{"[evaluation]", "sadd = true", "evaluation.sadd"}));
+
+TEST(ProtocolConfig, UnknownFieldInsideATraverseAndAnUnknownTable) {
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(pattern = "*.jpg" })", R"(pattern = "*.jpg", patern = "x" })")),
+                  "unknown field 'data.reference.patern'");
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(query = { folder = "corridor/query", pattern = "*.jpg" })",
+                                  R"(query = { folder = "q", lst = "x" })")),
+                  "unknown field 'data.query.lst'");
+  EXPECT_CONTAINS(error_of(kFull + "\n[traning]\nepochs = 3\n"), "unknown field 'traning'");
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(reference = { folder = "corridor/ref", pattern = "*.jpg" })",
+                                  R"(reference = [{ folder = "a" }, { folder = "b", x = 1 }])")),
+                  "unknown field 'data.reference[1].x'");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Wrong types.
+
+struct Mistake {
+  std::string from, to;  // the text edit that makes the configuration wrong
+  std::string field;      // the field the message must name
+  std::string expected;   // what the message must say was expected
+};
+
+class WrongTypes : public ::testing::TestWithParam<Mistake> {};
+
+TEST_P(WrongTypes, NameTheFieldAndTheExpectedType) {
+  const Mistake& p = GetParam();
+  const std::string message = error_of(edited(kFull, p.from, p.to));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "'" + p.field + "'");
+  EXPECT_CONTAINS(message, p.expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryKind, WrongTypes,
+    ::testing::Values(Mistake{"protocol = \"corridor\"", "protocol = 3", "protocol", "expected a string"},
+                      Mistake{"seed = 7", "seed = \"seven\"", "seed", "expected an integer"},
+                      Mistake{"seed = 7", "seed = 7.5", "seed", "expected an integer"},
+                      Mistake{"threads = 2", "threads = true", "threads", "expected an integer"},
+                      Mistake{"root = \"data\"", "root = [\"data\"]", "data.root", "expected a string"},
+                      Mistake{"folder = \"corridor/ref\"", "folder = 12", "data.reference.folder", "expected a string"},
+                      Mistake{"block_size = 20", "block_size = 2.5", "places.block_size", "expected an integer"},
+                      Mistake{"tolerance = 2", "tolerance = \"2\"", "ground_truth.tolerance", "expected an integer"},
+                      Mistake{"dt_ms = 0.5", "dt_ms = \"fast\"", "network.dt_ms", "expected a number"},
+                      Mistake{"pre_sign = \"depress\"", "pre_sign = false", "network.pre_sign", "expected a string"},
+                      Mistake{"epochs = 4", "epochs = 4.0", "training.epochs", "expected an integer"},
+                      Mistake{"renormalise_after_training = true", "renormalise_after_training = 1",
+                              "variants.renormalise_after_training", "expected true or false"},
+                      Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = 9", "regularisation.theta_h_grid",
+                              "expected a list of integers"},
+                      Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, \"3\"]", "regularisation.theta_h_grid",
+                              "expected integers"},
+                      Mistake{"sad = false", "sad = \"no\"", "evaluation.sad", "expected true or false"},
+                      Mistake{"calibration = [0, 25]", "calibration = \"0..25\"", "places.calibration",
+                              "expected [first, last)"}));
+
+TEST(ProtocolConfig, ATableGivenAsAValue) {
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(query = { folder = "corridor/query", pattern = "*.jpg" })",
+                                  R"(query = "corridor/query")")),
+                  "'data.query' must be a table");
+  EXPECT_CONTAINS(error_of(R"({"protocol": "p", "data": 3})", "json"), "'data' must be a table");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Values out of range.
+
+class OutOfRange : public ::testing::TestWithParam<Mistake> {};
+
+TEST_P(OutOfRange, NameTheFieldTheValueAndTheRange) {
+  const Mistake& p = GetParam();
+  const std::string message = error_of(edited(kFull, p.from, p.to));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "'" + p.field + "'");
+  EXPECT_CONTAINS(message, p.expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryBound, OutOfRange,
+    ::testing::Values(
+        Mistake{"seed = 7", "seed = -1", "seed", "expected a non-negative integer"},
+        Mistake{"threads = 2", "threads = 5000", "threads", "is 5000, expected an integer in [0, 1024]"},
+        Mistake{"block_size = 20", "block_size = 0", "places.block_size", "is 0, expected an integer in [1, "},
+        Mistake{"tolerance = 2", "tolerance = -1", "ground_truth.tolerance", "is -1, expected an integer in [0, "},
+        Mistake{"also_tolerance = 0", "also_tolerance = -2", "ground_truth.also_tolerance", "is -2"},
+        Mistake{"excitatory = 50", "excitatory = 0", "network.excitatory", "is 0, expected an integer in [1, "},
+        Mistake{"tau_ge_ms = 2.0", "tau_ge_ms = 0.0", "network.tau_ge_ms", "is 0, expected a value in (0, "},
+        Mistake{"tau_gi_ms = 3.0", "tau_gi_ms = -3.0", "network.tau_gi_ms", "is -3, expected a value in (0, "},
+        Mistake{"theta_plus_mv = 0.1", "theta_plus_mv = 101", "network.theta_plus_mv", "expected a value in [0, 100]"},
+        Mistake{"tau_theta_ms = 1e6", "tau_theta_ms = 0", "network.tau_theta_ms", "expected a value in (0, "},
+        Mistake{"nu_pre = 0.001", "nu_pre = 1.5", "network.nu_pre", "is 1.5, expected a value in [0, 1]"},
+        Mistake{"nu_post = 0.02", "nu_post = -0.02", "network.nu_post", "expected a value in [0, 1]"},
+        Mistake{"pre_sign = \"depress\"", "pre_sign = \"both\"", "network.pre_sign",
+                "is 'both', expected 'potentiate' (reference code) or 'depress'"},
+        Mistake{"w_exc_to_inh = 9.5", "w_exc_to_inh = -1", "network.w_exc_to_inh", "expected a value in [0, "},
+        Mistake{"w_inh_to_exc = 16.0", "w_inh_to_exc = 1e5", "network.w_inh_to_exc", "expected a value in [0, "},
+        Mistake{"dt_ms = 0.5", "dt_ms = 0", "network.dt_ms", "expected a value in (0, 10]"},
+        Mistake{"dt_ms = 0.5", "dt_ms = 11", "network.dt_ms", "is 11, expected a value in (0, 10]"},
+        Mistake{"dt_ms = 0.5", "dt_ms = nan", "network.dt_ms", "is \"NaN\", expected a number"},
+        Mistake{"dt_ms = 0.5", "dt_ms = inf", "network.dt_ms", "is \"Infinity\", expected a number"},
+        Mistake{"epochs = 4", "epochs = 0", "training.epochs", "is 0, expected an integer in [1, "},
+        Mistake{"assignment_epochs = 2", "assignment_epochs = 5", "training.assignment_epochs",
+                "is 5, expected at most epochs = 4"},
+        Mistake{"assignment_epochs = 2", "assignment_epochs = 0", "training.assignment_epochs", "is 0"},
+        Mistake{"stimulus_ms = 300", "stimulus_ms = 0", "training.stimulus_ms", "expected a value in (0, "},
+        Mistake{"rest_ms = 100", "rest_ms = -1", "training.rest_ms", "expected a value in [0, "},
+        Mistake{"initial_rest_ms = 200", "initial_rest_ms = -5", "training.initial_rest_ms", "expected a value in [0, "},
+        Mistake{"intensity = 2.0", "intensity = 0", "training.intensity", "expected a value in (0, "},
+        Mistake{"normalisation_total = 70.0", "normalisation_total = -nan", "training.normalisation_total",
+                "expected a number"},
+        Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"median\"", "variants.theta_at_test",
+                "is 'median', expected 'learned' or 'mean'"},
+        Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, -3]", "regularisation.theta_h_grid",
+                "holds -3, expected integers in [0, "},
+        Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = []", "regularisation.theta_h_grid",
+                "is empty, expected at least one value"},
+        Mistake{"fusion = \"inverse-activity\"", "fusion = \"max\"", "regularisation.fusion",
+                "is 'max', expected 'mean-count' (reference), 'inverse-activity' or 'per-expert-normalised'"},
+        Mistake{"sequence_lengths = [2, 5]", "sequence_lengths = [0]", "evaluation.sequence_lengths",
+                "holds 0, expected integers in [1, 1000]"},
+        Mistake{"calibration = [0, 25]", "calibration = [5, 5]", "places.calibration",
+                "is [5, 5), expected first < last"},
+        Mistake{"test = [25, 111]", "test = [111, 25]", "places.test", "is [111, 25), expected first < last"},
+        Mistake{"test = [25, 111]", "test = [-1, 111]", "places.test", "expected [first, last) as two non-negative"},
+        Mistake{"test = [25, 111]", "test = [25]", "places.test", "expected [first, last) as two non-negative"}));
+
+TEST(ProtocolConfig, OverlappingCalibrationAndTestPlacesAreRefused) {
+  const std::string message = error_of(edited(kFull, "test = [25, 111]", "test = [20, 111]"));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "places.calibration [0, 25) and places.test [20, 111) overlap");
+  // Adjacent blocks, and a test block before the calibration block, are fine.
+  EXPECT_NO_THROW(parse(edited(edited(kFull, "test = [25, 111]", "test = [0, 25]"), "calibration = [0, 25]",
+                               "calibration = [25, 40]")));
+  EXPECT_CONTAINS(error_of(edited(kFull, "calibration = [0, 25]", "calibration = [30, 40]")),
+                  "places.calibration [30, 40) and places.test [25, 111) overlap");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Missing fields.
+
+TEST(ProtocolConfig, MissingRequiredFieldsAreNamed) {
+  EXPECT_CONTAINS(error_of(edited(kFull, "protocol = \"corridor\"\n", "")), "field 'protocol' is missing");
+  EXPECT_CONTAINS(error_of(edited(kFull, "[places]", "[placez]")), "field 'places' is missing");
+  EXPECT_CONTAINS(error_of(R"(protocol = "p")"), "field 'data' is missing");
+  EXPECT_CONTAINS(error_of(edited(kFull, "reference = { folder = \"corridor/ref\", pattern = \"*.jpg\" }\n", "")),
+                  "'data.reference'");
+  EXPECT_CONTAINS(error_of(edited(kFull, "query = { folder = \"corridor/query\", pattern = \"*.jpg\" }\n", "")),
+                  "field 'data.query' is missing");
+  EXPECT_CONTAINS(error_of(edited(kFull, "calibration = [0, 25]\n", "")), "'places.calibration'");
+  EXPECT_CONTAINS(error_of(edited(kFull, "test = [25, 111]\n", "")), "'places.test'");
+}
+
+TEST(ProtocolConfig, ATraverseNeedsExactlyOneOfFolderOrList) {
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(folder = "corridor/ref", pattern = "*.jpg")", R"(pattern = "*.jpg")")),
+                  "'data.reference' needs exactly one of 'folder' or 'list'");
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(folder = "corridor/query",)", R"(folder = "q", list = "q.txt",)")),
+                  "'data.query' needs exactly one of 'folder' or 'list'");
+  EXPECT_CONTAINS(error_of(edited(kFull, R"(reference = { folder = "corridor/ref", pattern = "*.jpg" })",
+                                  "reference = []")),
+                  "'data.reference' is empty, expected at least one reference traverse");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Syntax and formats.
+
+TEST(ProtocolConfig, TomlSyntaxErrorNamesTheLine) {
+  const std::string message = error_of(edited(kFull, "seed = 7", "seed = = 7"));
+  EXPECT_CONTAINS(message, "cfg.toml:2:");
+  const std::string unterminated = error_of(edited(kFull, "[training]", "[training"));
+  EXPECT_CONTAINS(unterminated, "cfg.toml:");
+  EXPECT_CONTAINS(unterminated, ":32:");  // the line of the broken header
+  EXPECT_CONTAINS(error_of(kFull + "sad = true\n"), "cfg.toml:53:");  // a key given twice
+}
+
+TEST(ProtocolConfig, JsonReadsTheSameAsToml) {
+  const std::string json = R"({"protocol": "corridor", "seed": 7, "threads": 2,
+    "data": {"root": "data", "reference": {"folder": "corridor/ref", "pattern": "*.jpg"},
+             "query": {"folder": "corridor/query", "pattern": "*.jpg"}},
+    "places": {"calibration": [0, 25], "test": [25, 111], "block_size": 20},
+    "ground_truth": {"tolerance": 2, "also_tolerance": 0},
+    "network": {"excitatory": 50, "tau_ge_ms": 2.0, "tau_gi_ms": 3.0, "theta_plus_mv": 0.1, "tau_theta_ms": 1e6,
+                "nu_pre": 0.001, "nu_post": 0.02, "pre_sign": "depress", "w_exc_to_inh": 9.5,
+                "w_inh_to_exc": 16.0, "dt_ms": 0.5},
+    "training": {"epochs": 4, "assignment_epochs": 2, "stimulus_ms": 300, "rest_ms": 100, "initial_rest_ms": 200,
+                 "intensity": 2.0, "normalisation_total": 70.0},
+    "variants": {"renormalise_after_training": true, "theta_at_test": "mean"},
+    "regularisation": {"theta_h_grid": [0, 3, 9], "fusion": "inverse-activity"},
+    "evaluation": {"sequence_lengths": [2, 5], "sad": false, "single_snn": true}})";
+  const ProtocolConfig from_json = parse(json, "json"), from_toml = parse(kFull);
+  EXPECT_EQ(from_json.expert.hash(), from_toml.expert.hash());
+  EXPECT_EQ(from_json.protocol, from_toml.protocol);
+  EXPECT_EQ(from_json.seed, from_toml.seed);
+  EXPECT_EQ(from_json.data_root, from_toml.data_root);
+  EXPECT_EQ(from_json.calibration.last, from_toml.calibration.last);
+  EXPECT_EQ(from_json.test.first, from_toml.test.first);
+  EXPECT_EQ(from_json.block_size, from_toml.block_size);
+  EXPECT_EQ(from_json.theta_h_grid, from_toml.theta_h_grid);
+  EXPECT_EQ(from_json.sequence_lengths, from_toml.sequence_lengths);
+  EXPECT_EQ(from_json.fusion, from_toml.fusion);
+  EXPECT_EQ(from_json.sad, from_toml.sad);
+
+  EXPECT_CONTAINS(error_of(edited(json, "\"seed\": 7", "\"seed\": 7, \"sead\": 1"), "json"),
+                  "cfg.json: unknown field 'sead'");
+  EXPECT_CONTAINS(error_of(edited(json, "\"epochs\": 4", "\"epochs\": 4.5"), "json"),
+                  "field 'training.epochs' is 4.5, expected an integer");
+  EXPECT_CONTAINS(error_of(edited(json, "\"seed\": 7,", "\"seed\": 7"), "json"), "cfg.json: not valid JSON");
+  EXPECT_CONTAINS(error_of("[1, 2]", "json"), "cfg.json: '(top level)' must be a table");
+}
+
+TEST(ProtocolConfig, UnknownFormatIsRefused) {
+  EXPECT_CONTAINS(error_of(kFull, "yaml"), "unknown configuration format 'yaml', expected .toml or .json");
+}
+
+class ConfigFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("neuroshard-config-" + std::to_string(::getpid()));
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+  fs::path folder_;
+};
+
+TEST_F(ConfigFile, LoadsByExtensionAndResolvesTheRootBesideTheFile) {
+  std::ofstream(folder_ / "p.toml") << kFull;
+  const ProtocolConfig c = load_protocol_config(folder_ / "p.toml");
+  EXPECT_EQ(c.file, folder_ / "p.toml");
+  EXPECT_EQ(c.data_root, folder_ / "data");
+}
+
+TEST_F(ConfigFile, MissingFileAndUnknownExtensionAreNamed) {
+  try {
+    load_protocol_config(folder_ / "absent.toml");
+    ADD_FAILURE() << "a missing file loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_CONTAINS(e.what(), "cannot read configuration file " + (folder_ / "absent.toml").string());
+  }
+  std::ofstream(folder_ / "p.yaml") << kFull;
+  try {
+    load_protocol_config(folder_ / "p.yaml");
+    ADD_FAILURE() << "a .yaml file loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_CONTAINS(e.what(), (folder_ / "p.yaml").string());
+    EXPECT_CONTAINS(e.what(), "unknown configuration format '.yaml'");
+  }
+}
+
+TEST(ShippedConfigs, AllLoad) {
+  std::size_t loaded = 0;
+  for (const auto& entry : fs::directory_iterator(kConfigs)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const ProtocolConfig c = load_protocol_config(entry.path());
+    EXPECT_FALSE(c.protocol.empty());
+    EXPECT_GT(c.test.size(), 0u);
+    EXPECT_TRUE(fs::exists(c.data_root)) << c.data_root;
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 3u);
+}
+
+}  // namespace
+}  // namespace neuroshard::ensemble
