@@ -1,0 +1,104 @@
+// Training one expert: the assignment rule (highest summed count, ties to the lower place, never
+// fired means unassigned) on hand-made counts, and a small real training run that must be
+// reproducible, learn, and refuse inconsistent inputs.
+#include "neuroshard/ensemble/training.hpp"
+
+#include <gtest/gtest.h>
+
+#include "neuroshard/core/error.hpp"
+
+namespace neuroshard::ensemble {
+namespace {
+
+TEST(AssignNeurons, HighestCountTiesToTheLowerPlaceNeverFiredUnassigned) {
+  Eigen::MatrixXd counts(3, 6);  // places x neurons
+  // neuron:  0    1    2    3    4    5
+  counts << 0.0, 2.0, 7.0, 0.0, 1.0, 0.0,  // place 0
+      0.0, 5.0, 7.0, 0.0, 0.0, 3.0,        // place 1
+      0.0, 5.0, 7.0, 0.5, 0.0, 3.0;        // place 2
+  EXPECT_EQ(assign_neurons(counts), (std::vector<std::int32_t>{kUnassigned, 1, 0, 2, 0, 1}));
+}
+
+TEST(AssignNeurons, NoPlacesOrNoSpikesLeaveEveryNeuronUnassigned) {
+  EXPECT_EQ(assign_neurons(Eigen::MatrixXd::Zero(0, 3)), std::vector<std::int32_t>(3, kUnassigned));
+  EXPECT_EQ(assign_neurons(Eigen::MatrixXd::Zero(4, 2)), std::vector<std::int32_t>(2, kUnassigned));
+  EXPECT_TRUE(assign_neurons(Eigen::MatrixXd::Zero(4, 0)).empty());
+}
+
+// Two clearly different places: bright left half, bright right half.
+PlaceImages two_places(std::vector<PlaceImage>& storage) {
+  storage.assign(2, PlaceImage{});
+  for (int r = 0; r < kPlaceSide; ++r)
+    for (int c = 0; c < kPlaceSide; ++c) {
+      storage[0][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 255 : 0;
+      storage[1][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 0 : 255;
+    }
+  return {std::span<const PlaceImage>(storage)};
+}
+
+ExpertConfig small_config() {
+  ExpertConfig config;
+  config.excitatory = 8;
+  config.epochs = 3;
+  config.assignment_epochs = 2;
+  config.initial_rest_ms = 50;
+  return config;
+}
+
+TEST(TrainExpert, ReproducibleLearnsAndAssignsWithinItsPlaces) {
+  const ExpertConfig config = small_config();
+  std::vector<PlaceImage> images;
+  const PlaceImages references = two_places(images);
+  const ExpertModel initial = initial_expert(config, 11, 2, 40, 2);
+  std::vector<std::size_t> reported;
+  const ExpertModel a = train_expert(config, initial, references,
+                                     [&](std::size_t done, std::size_t total) { reported.push_back(done * 100 + total); });
+  const ExpertModel b = train_expert(config, initial, references);
+
+  // One progress report per presentation: 3 epochs x 1 traverse x 2 places.
+  ASSERT_EQ(reported.size(), 6u);
+  EXPECT_EQ(reported.front(), 106u);
+  EXPECT_EQ(reported.back(), 606u);
+
+  EXPECT_EQ(a.block, 2u);
+  EXPECT_EQ(a.first_place, 40u);
+  EXPECT_EQ(a.places, 2u);
+  EXPECT_EQ(a.config_hash, config.training_hash());
+  EXPECT_EQ(a.weights, b.weights);
+  EXPECT_EQ(a.theta_mv, b.theta_mv);
+  EXPECT_EQ(a.assignment, b.assignment);
+  EXPECT_NE(a.weights, initial.weights);  // STDP changed the input weights
+  ASSERT_EQ(a.assignment.size(), config.excitatory);
+  std::size_t assigned = 0;
+  for (std::size_t e = 0; e < a.assignment.size(); ++e) {
+    const std::int32_t place = a.assignment[e];
+    EXPECT_TRUE(place == kUnassigned || place == 0 || place == 1) << place;
+    if (place != kUnassigned) {
+      ++assigned;
+      EXPECT_GT(a.theta_mv[e], initial.theta_mv[e]) << "an assigned neuron fired, so its threshold rose";
+    }
+  }
+  EXPECT_GT(assigned, 0u);
+}
+
+TEST(TrainExpert, RefusesInconsistentInputs) {
+  ExpertConfig config = small_config();
+  std::vector<PlaceImage> images;
+  const PlaceImages references = two_places(images);
+  const ExpertModel initial = initial_expert(config, 1, 0, 0, 2);
+  EXPECT_THROW(train_expert(config, initial, {}), ParameterError);
+  const ExpertModel three_places = initial_expert(config, 1, 0, 0, 3);
+  EXPECT_THROW(train_expert(config, three_places, references), ParameterError);
+  config.assignment_epochs = 4;
+  EXPECT_THROW(train_expert(config, initial, references), ParameterError);
+  config.assignment_epochs = 1;
+  config.epochs = 0;
+  EXPECT_THROW(train_expert(config, initial, references), ParameterError);
+  // A model made for another network size.
+  ExpertConfig wider = small_config();
+  wider.excitatory = 9;
+  EXPECT_THROW(train_expert(wider, initial, references), ParameterError);
+}
+
+}  // namespace
+}  // namespace neuroshard::ensemble
