@@ -1,11 +1,22 @@
-# Compiler flags shared by every neuroshard target, collected on one interface target.
+# Compiler flags shared by every neuroshard target, collected on one interface target. It is
+# exported (neuroshard::flags) with what users of the installed package need too: the C++
+# standard of the headers, the sanitizer run-time of a sanitized build and Eigen's allocator
+# setting. Warnings and -march=native stay with this project's own targets.
 add_library(neuroshard_flags INTERFACE)
+set_target_properties(neuroshard_flags PROPERTIES EXPORT_NAME flags)
+target_compile_features(neuroshard_flags INTERFACE cxx_std_20)
 target_compile_options(neuroshard_flags INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>)
+  $<BUILD_INTERFACE:$<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>>)
 if(NEUROSHARD_NATIVE)
   # The hot loops are written to auto-vectorise; the native instruction set decides how wide.
-  target_compile_options(neuroshard_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+  # Not exported: an installed package must not impose the build machine's instructions on its users.
+  target_compile_options(neuroshard_flags INTERFACE $<BUILD_INTERFACE:$<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>>)
 endif()
+# Eigen's allocator depends on the instruction set (AVX and AVX-512 raise its alignment and switch
+# it from malloc to its own aligned blocks), and matrices cross the library boundary by value.
+# One fixed alignment, the widest x86 vector, lets code built with and without -march=native
+# allocate and free each other's matrices.
+target_compile_definitions(neuroshard_flags INTERFACE EIGEN_MAX_ALIGN_BYTES=64)
 if(NEUROSHARD_SANITIZE)
   target_compile_options(neuroshard_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=undefined)

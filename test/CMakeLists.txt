@@ -18,3 +18,6 @@ foreach(dir core models ensemble hw tools)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The installed package, used by a separate project.
+add_subdirectory(consumer)
