@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <mutex>
+#include <optional>
 
 #include "neuroshard/core/simulator.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
@@ -31,6 +32,7 @@ struct VprPipeline::Data {
   std::vector<std::string> names;                  // file name of every place
   std::vector<std::vector<PlaceImage>> references;  // per reference traverse, every place
   std::vector<PlaceImage> queries;
+  std::optional<GroundTruth> truth_file;  // over every place of the data, when the protocol gives a file
 };
 
 namespace {
@@ -111,6 +113,37 @@ std::string variant_tag(const ProtocolConfig& c) {
   return out;
 }
 
+// An expert file found on disk must be the expert of this block: the training hash does not cover
+// the seed or the place ranges, which the protocol configuration sets.
+void check_expert_fits(const ExpertModel& model, const fs::path& file, std::size_t block, const PlaceRange& places,
+                       std::uint64_t seed) {
+  if (model.block != block || model.first_place != places.first || model.places != places.size() || model.seed != seed)
+    throw ModelFileError(fmt::format("{} holds expert {} of places {}..{} with seed {}; the configuration expects expert "
+                                     "{} of places {}..{} with seed {} (remove it to retrain)",
+                                     file.string(), model.block, model.first_place, model.first_place + model.places - 1,
+                                     model.seed, block, places.first, places.last - 1, seed));
+}
+
+// The ground truth of one block set (queries and places both the range): from the protocol's
+// ground-truth file when it has one, else the same place index within `tolerance`.
+GroundTruth block_truth(const std::optional<GroundTruth>& file_truth, const PlaceRange& range, std::size_t tolerance) {
+  if (!file_truth) return GroundTruth::index_aligned(range.size(), range.size(), tolerance);
+  std::vector<std::vector<std::size_t>> correct(range.size());
+  for (std::size_t q = 0; q < range.size(); ++q)
+    for (std::size_t place : file_truth->correct_places(range.first + q))
+      if (place >= range.first && place < range.last) correct[q].push_back(place - range.first);
+  return GroundTruth(range.size(), correct);
+}
+
+// The files of a finished evaluation. They go before any stage that could change them, so that a
+// run that fails never leaves the results of another run looking like its own.
+void discard_results(const fs::path& out) {
+  remove_report(out);
+  std::error_code error;
+  fs::remove(out / "diagnostics.json", error);
+  if (error) throw Error(fmt::format("cannot remove '{}': {}", (out / "diagnostics.json").string(), error.message()));
+}
+
 }  // namespace
 
 VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress, fs::path experts)
@@ -123,8 +156,6 @@ VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress prog
     blocks_.push_back({index++, {b.first, b.last}, true});
   for (const PlaceBlock& b : place_blocks(config_.test.first, config_.test.last, config_.block_size))
     blocks_.push_back({index++, {b.first, b.last}, false});
-  fs::create_directories(experts_);
-  fs::create_directories(out_ / "counts");
 }
 
 VprPipeline::~VprPipeline() = default;
@@ -146,6 +177,10 @@ void VprPipeline::load_data() {
     throw ConfigError(fmt::format("{}: places end at {} but the data under {} holds {} common places",
                                   config_.file.string(), needed, config_.data_root.string(), available));
   auto data = std::make_unique<Data>();
+  if (config_.truth_file) {
+    const fs::path file = config_.truth_file->is_absolute() ? *config_.truth_file : config_.data_root / *config_.truth_file;
+    data->truth_file = GroundTruth::from_csv(file, available, available);
+  }
   for (auto& t : traverses) t.files.resize(needed);
   for (const auto& f : traverses.front().files) data->names.push_back(f.filename().string());
   for (std::size_t r = 0; r + 1 < traverses.size(); ++r)
@@ -163,7 +198,8 @@ fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
   return out_ / "counts" / fmt::format("{}-{:04d}.nsc", pass, b.index);
 }
 std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
-  std::uint64_t h = fnv(0xcbf29ce484222325ull, fmt::format("{} {} {} {}", config_.expert.hash(), config_.seed, b.index, pass));
+  std::uint64_t h = fnv(0xcbf29ce484222325ull, fmt::format("{} {} {} {} {} {}", config_.expert.hash(), config_.seed, b.index,
+                                                         b.places.first, b.places.last, pass));
   const PlaceRange& range = block_set(b);
   for (std::size_t p = range.first; p < range.last; ++p) h = fnv(h, data_->names[p]);
   return h;
@@ -172,6 +208,7 @@ std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
 void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
   json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "stage timing") : json::object();
   stages[stage] = seconds;
+  fs::create_directories(out_);
   write_file_atomically(out_ / "stages.json", stages.dump(2));
 }
 
@@ -181,11 +218,12 @@ void VprPipeline::train() {
   const std::uint64_t hash = config_.expert.training_hash();
   std::vector<const Block*> pending;
   for (const Block& b : blocks_) {
-    if (fs::exists(expert_file(b)))
-      load_expert(expert_file(b), hash);  // a finished expert of this configuration: keep it
+    if (fs::exists(expert_file(b)))  // a finished expert of this configuration: keep it
+      check_expert_fits(load_expert(expert_file(b), hash), expert_file(b), b.index, b.places, config_.seed);
     else
       pending.push_back(&b);
   }
+  fs::create_directories(experts_);
   std::size_t total = 0;
   for (const Block* b : pending)
     total += static_cast<std::size_t>(config_.expert.epochs) * config_.references.size() * b->places.size();
@@ -214,6 +252,7 @@ std::vector<ExpertModel> VprPipeline::load_experts(bool calibration) const {
         throw DataError(fmt::format("expert {} is missing ({}); run the train stage first", b.index,
                                     expert_file(b).string()));
       experts.push_back(load_expert(expert_file(b), config_.expert.training_hash()));
+      check_expert_fits(experts.back(), expert_file(b), b.index, b.places, config_.seed);
     }
   return experts;
 }
@@ -227,6 +266,7 @@ std::vector<SpikeCounts> VprPipeline::responses(bool calibration, Pass pass, con
   const std::vector<ExpertModel> experts = load_experts(calibration);
   std::vector<SpikeCounts> counts(chosen.size());
   std::vector<std::size_t> pending;
+  fs::create_directories(out_ / "counts");
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     if (fs::exists(counts_file(*chosen[i], name)))
       counts[i] = load_counts(counts_file(*chosen[i], name), counts_hash(*chosen[i], name)).counts;
@@ -253,6 +293,7 @@ void VprPipeline::record() {
 }
 
 void VprPipeline::calibrate() {
+  discard_results(out_);
   const auto start = Clock::now();
   const auto experts = load_experts(true);
   const auto record = responses(true, Pass::Record, "record");
@@ -261,7 +302,7 @@ void VprPipeline::calibrate() {
   std::vector<ExpertAnswers> answers;
   for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
   for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
-  const GroundTruth truth = GroundTruth::index_aligned(config_.calibration.size(), config_.calibration.size(), config_.tolerance);
+  const GroundTruth truth = block_truth(data_->truth_file, config_.calibration, config_.tolerance);
   json curve = json::array();
   double best = -1.0;
   for (std::uint32_t theta : config_.theta_h_grid) {
@@ -296,6 +337,7 @@ void VprPipeline::calibrate() {
 }
 
 void VprPipeline::evaluate() {
+  discard_results(out_);
   const auto start = Clock::now();
   const json calibration = read_json(out_ / "calibration.json", "evaluate");
   theta_h_ = calibration.at("theta_h").get<std::uint32_t>();
@@ -343,6 +385,7 @@ void VprPipeline::evaluate() {
     ExpertModel model;
     if (fs::exists(file)) {
       model = load_expert(file, single.training_hash());
+      check_expert_fits(model, file, whole.index, config_.test, config_.seed);
     } else {
       PlaceImages references;
       for (const auto& traverse : data_->references) references.emplace_back(traverse.data() + config_.test.first, n);
@@ -370,12 +413,12 @@ void VprPipeline::evaluate() {
     truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance)});
   results_.clear();
   for (const auto& [tolerance, suffix] : truths) {
-    const GroundTruth truth = GroundTruth::index_aligned(n, n, tolerance);
+    const GroundTruth truth = block_truth(data_->truth_file, config_.test, tolerance);
+    const std::string described = config_.truth_file ? fmt::format("ground-truth file {}", config_.truth_file->string())
+                                                     : fmt::format("same place index, tolerance {}", tolerance);
     for (const Scored& m : methods)
-      results_.push_back({config_.protocol, m.method + suffix,
-                          fmt::format("same place index, tolerance {}", tolerance),
-                          ensemble::evaluate(m.scores, truth, m.silent), m.tuned, config_.seed, stage_seconds,
-                          NEUROSHARD_VERSION});
+      results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.scores, truth, m.silent),
+                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION});
   }
 
   // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
@@ -400,7 +443,7 @@ void VprPipeline::evaluate() {
                           {"hyperactive_neurons", hyperactive}});
   }
   json test_curve = json::array();
-  const GroundTruth truth = GroundTruth::index_aligned(n, n, config_.tolerance);
+  const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
   for (std::uint32_t theta : config_.theta_h_grid) {
     const FusedScores fused = fuse(answers, config_.test.first, n, theta, config_.fusion, n);
     test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
@@ -412,7 +455,38 @@ void VprPipeline::evaluate() {
   write_report(out_, results_);
 }
 
+VprPipeline::TestSet VprPipeline::test_set() {
+  TestSet set;
+  const json calibration = read_json(out_ / "calibration.json", "the test set");
+  set.theta_h = calibration.at("theta_h").get<std::uint32_t>();
+  set.experts = load_experts(false);
+  for (const SpikeCounts& record : responses(false, Pass::Record, "record")) set.activity.push_back(place_activity(record));
+  set.queries.assign(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
+                     data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
+  return set;
+}
+
+MethodResult VprPipeline::score(const std::string& method, const std::vector<SpikeCounts>& query_counts,
+                                const TestSet& set) const {
+  if (query_counts.size() != set.experts.size())
+    fail_parameter("scoring '{}': counts of {} experts, the test block has {}", method, query_counts.size(),
+                   set.experts.size());
+  std::vector<ExpertAnswers> answers;
+  for (std::size_t i = 0; i < set.experts.size(); ++i) answers.push_back({&set.experts[i], &query_counts[i], set.activity[i]});
+  const std::size_t n = config_.test.size();
+  const FusedScores fused = fuse(answers, config_.test.first, n, set.theta_h, config_.fusion, n);
+  return {config_.protocol,
+          method,
+          fmt::format("same place index, tolerance {}", config_.tolerance),
+          ensemble::evaluate(fused.scores, GroundTruth::index_aligned(n, n, config_.tolerance), fused.silent),
+          {{"theta_h", set.theta_h, "calibration.json"}},
+          config_.seed,
+          {},
+          NEUROSHARD_VERSION};
+}
+
 void VprPipeline::run() {
+  discard_results(out_);
   train();
   record();
   calibrate();

@@ -38,6 +38,20 @@ class VprPipeline {
   void evaluate();
   void run();  // all stages in order
 
+  // What another backend (for example the fixed-point hardware emulation) needs to answer the
+  // test queries and be scored exactly like the float ensemble: the trained test experts, their
+  // record-pass activity, the calibrated theta_h and the query images of the test block.
+  struct TestSet {
+    std::vector<ExpertModel> experts;
+    std::vector<std::vector<std::uint32_t>> activity;
+    std::uint32_t theta_h = 0;
+    std::vector<PlaceImage> queries;
+  };
+  TestSet test_set();
+  // Scores per-expert query counts (one matrix per test expert, queries x neurons) by the
+  // protocol's fusion rule with theta_h, at the protocol's tolerance.
+  MethodResult score(const std::string& method, const std::vector<SpikeCounts>& query_counts, const TestSet& set) const;
+
   const ProtocolConfig& config() const { return config_; }
   const std::vector<MethodResult>& results() const { return results_; }
   std::uint32_t theta_h() const { return theta_h_; }
