@@ -170,7 +170,10 @@ struct PartitionPlan {
 };
 
 PartitionPlan plan_partition(const NetworkGraph& g, const ResourceProfile& profile, const AllocationOptions& options) {
-  const bool by_threshold = options.thresholds == ThresholdPolicy::SplitCores;
+  // Where thresholds per core are limited, neurons are grouped by threshold: a split policy then
+  // needs fewer cores, and clustering replaces each core's narrow range of thresholds.
+  const bool by_threshold = profile.core.threshold_configurations > 0;
+  const bool check_thresholds = options.thresholds == ThresholdPolicy::SplitCores;
   const std::size_t pops = g.populations.size();
   PartitionPlan plan;
   plan.splits.resize(pops);
@@ -192,7 +195,7 @@ PartitionPlan plan_partition(const NetworkGraph& g, const ResourceProfile& profi
                          population.name, profile.name);
         plan.splits[p] = make_split(population, n[p], by_threshold);
         plan.usage[p] = part_usage(g, p, plan.splits[p], profile.synapses);
-        if (excesses(plan.usage[p], profile.core, by_threshold).empty()) break;
+        if (excesses(plan.usage[p], profile.core, check_thresholds).empty()) break;
       }
       for (const auto& u : plan.usage[p])
         if (u.synapse_configurations > profile.core.synapse_configurations)
@@ -224,7 +227,7 @@ PartitionPlan plan_partition(const NetworkGraph& g, const ResourceProfile& profi
       auto usage = part_usage(g, p, fewer, profile.synapses);
       const auto out = output_axons(g, p, fewer, split_of);
       for (std::size_t k = 0; k < out.size(); ++k) usage[k].output_axons = out[k];
-      std::tie(r.limit, r.detail) = describe(excesses(usage, profile.core, by_threshold), n[p] - 1);
+      std::tie(r.limit, r.detail) = describe(excesses(usage, profile.core, check_thresholds), n[p] - 1);
     }
     plan.report.push_back(std::move(r));
   }

@@ -58,8 +58,8 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
   const double f_ge = models::decay_factor(ex.conductances, ex.tau_ge_ms, e.dt_ms, "excitatory tau_ge_ms");
   const double f_gi = models::decay_factor(ex.conductances, ex.tau_gi_ms, e.dt_ms, "excitatory tau_gi_ms");
   const double f_ge_inh = models::decay_factor(in.conductances, in.tau_ge_ms, e.dt_ms, "inhibitory tau_ge_ms");
-  const double f_m = 1.0 - e.dt_ms / ex.tau_m_ms, f_m_inh = 1.0 - e.dt_ms / in.tau_m_ms;
-  const double F_ge = over_step(f_ge), F_ge_inh = over_step(f_ge_inh), F_m = over_step(f_m), F_m_inh = over_step(f_m_inh);
+  const double f_m_inh = 1.0 - e.dt_ms / in.tau_m_ms;
+  const double F_ge = over_step(f_ge), F_ge_inh = over_step(f_ge_inh), F_m_inh = over_step(f_m_inh);
 
   // Excitatory population.
   double mean_theta = 0;
@@ -119,10 +119,24 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
       p->refractory_steps = std::int32_t(profile.neurons.max_refractory_steps);
     }
 
+  // Mean-conductance leak of the excitatory neurons: mean g = rate x dt x (mean weight sum) / (1 - f_ge).
+  r.mean_input_rate_hz = o.mean_input_rate_hz.value_or(127.5 / 4.0);
+  require_non_negative("mean_input_rate_hz", r.mean_input_rate_hz);
+  const double weight_sum = double(e.input_weights.sum()) / double(e.excitatory_size());
+  pe.mean_conductance = r.mean_input_rate_hz * 1e-3 * e.dt_ms * weight_sum / (1.0 - f_ge);
+  const double f_leak = 1.0 - e.dt_ms / ex.tau_m_ms * (1.0 + pe.mean_conductance);
+  if (!(f_leak > 0))
+    fail_parameter("expert '{}': a mean input conductance of {} makes the membrane step unstable at dt = {} ms",
+                   e.name, pe.mean_conductance, e.dt_ms);
+  const double F_leak = over_step(f_leak);
+  pe.resting_mv = (ex.e_rest_mv - ex.v_reset_mv + pe.mean_conductance * (pe.v_ref_mv - ex.v_reset_mv)) /
+                  (1.0 + pe.mean_conductance);
+  pi.resting_mv = in.e_rest_mv - in.v_reset_mv;
+
   auto& ce = c.excitatory;
   ce.du = 1.0 - F_ge;
-  ce.dv = 1.0 - F_m;
-  ce.bias = (ex.e_rest_mv - ex.v_reset_mv) * (1.0 - F_m);
+  ce.dv = 1.0 - F_leak;
+  ce.bias = pe.resting_mv * (1.0 - F_leak);
   ce.thresholds.clear();
   for (float theta : e.theta_mv) ce.thresholds.push_back(base_threshold + theta - ex.v_reset_mv);
   ce.refractory_steps = pe.refractory_steps;
@@ -133,7 +147,7 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
   auto& ci = c.inhibitory;
   ci.du = 1.0 - F_ge_inh;
   ci.dv = 1.0 - F_m_inh;
-  ci.bias = (in.e_rest_mv - in.v_reset_mv) * (1.0 - F_m_inh);
+  ci.bias = pi.resting_mv * (1.0 - F_m_inh);
   ci.thresholds = {in.v_thresh_mv - in.v_reset_mv};
   ci.refractory_steps = pi.refractory_steps;
   ci.v_min = pi.v_min_mv;
@@ -171,6 +185,8 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
 nlohmann::json MappingReport::to_json() const {
   const auto population = [](const PopulationMapping& p) {
     return nlohmann::json{{"v_ref_mv", p.v_ref_mv},
+                          {"mean_conductance", p.mean_conductance},
+                          {"resting_mv", p.resting_mv},
                           {"excitatory_drive_mv", p.excitatory_drive_mv},
                           {"inhibitory_drive_mv", p.inhibitory_drive_mv},
                           {"v_min_mv", std::isfinite(p.v_min_mv) ? nlohmann::json(p.v_min_mv) : nlohmann::json(nullptr)},
@@ -181,6 +197,7 @@ nlohmann::json MappingReport::to_json() const {
   return {{"reference_dt_ms", reference_dt_ms},
           {"hw_dt_ms", hw_dt_ms},
           {"time_step_reason", time_step_reason},
+          {"mean_input_rate_hz", mean_input_rate_hz},
           {"excitatory", population(excitatory)},
           {"inhibitory", population(inhibitory)},
           {"inhibition_charge_factor", inhibition_charge_factor},

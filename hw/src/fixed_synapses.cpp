@@ -58,6 +58,7 @@ class IntegerMatrixProjection final : public ProjectionBase {
     std::size_t slots = 1;
     while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
     ring_.assign(slots * matrix_.targets(), 0);
+    arrivals_.assign(slots, 0);
     ring_mask_ = slots - 1;
   }
 
@@ -70,13 +71,18 @@ class IntegerMatrixProjection final : public ProjectionBase {
     const std::int32_t* __restrict weight = weights_.data();
     const Index* __restrict target = matrix_.target_ids().data();
     const std::uint16_t* __restrict delay = matrix_.delays().data();
+    const Step max_delay = matrix_.max_delay_steps();
     for (Index s : source_.spikes()) {
       const std::uint32_t first = matrix_.row_begin(s), last = matrix_.row_end(s);
       for (std::uint32_t k = first; k < last; ++k)
         accumulate(ring[(static_cast<std::size_t>(ctx.step + delay[k]) & ring_mask_) * n + target[k]], weight[k]);
-      events_ += last - first;
+      for (Step d = 0; d <= max_delay; ++d)  // events are counted when they arrive, as the engine does
+        arrivals_[static_cast<std::size_t>(ctx.step + d) & ring_mask_] += matrix_.group_end(s, d) - matrix_.group_begin(s, d);
     }
-    std::int32_t* __restrict now = ring + (static_cast<std::size_t>(ctx.step) & ring_mask_) * n;
+    const std::size_t slot = static_cast<std::size_t>(ctx.step) & ring_mask_;
+    events_ += arrivals_[slot];
+    arrivals_[slot] = 0;
+    std::int32_t* __restrict now = ring + slot * n;
     std::int32_t* __restrict acc = accumulator_;
     for (std::size_t j = 0; j < n; ++j) {
       accumulate(acc[j], now[j]);
@@ -88,7 +94,8 @@ class IntegerMatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   std::vector<std::int32_t> weights_;
   std::int32_t* accumulator_;
-  std::vector<std::int32_t> ring_;  // (power-of-two slots) x targets
+  std::vector<std::int32_t> ring_;       // (power-of-two slots) x targets
+  std::vector<std::uint64_t> arrivals_;  // synapses arriving per slot
   std::size_t ring_mask_ = 0;
 };
 

@@ -26,7 +26,7 @@ ExpertNetwork small_expert() {
 }  // namespace
 
 TEST(CurrentMapping, MatchesTheHandDerivedParameters) {
-  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi1"));
+  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 0.0});
   // 9.99 ms is 100 steps of 0.1 ms (> 62) but 50 steps of 0.2 ms.
   EXPECT_DOUBLE_EQ(c.dt_ms, 0.2);
   EXPECT_EQ(c.report.max_delay_steps, 50);
@@ -71,6 +71,23 @@ TEST(CurrentMapping, MatchesTheHandDerivedParameters) {
   EXPECT_EQ(c.excitatory.refractory_steps, 63);
   EXPECT_EQ(c.excitatory.holdoff_steps, 0);
   EXPECT_NE(c.report.timer.find("approximated"), std::string::npos);
+}
+
+TEST(CurrentMapping, MeanConductanceStaysInTheLeak) {
+  // Mean weight sum (0.85 + 1.75) / 2 = 1.3; at 40 Hz the mean conductance is
+  // 40e-3 Hz/ms x 0.1 ms x 1.3 / (1 - 0.9) = 0.052.
+  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 40.0});
+  EXPECT_NEAR(c.report.excitatory.mean_conductance, 0.052, 1e-7);  // float weights
+  const double f = 1 - 0.001 * 1.052;
+  EXPECT_NEAR(c.excitatory.dv, 1 - f * f, 1e-10);
+  // Resting potential: (E_rest - v_reset + g (v_ref - v_reset)) / (1 + g) = 0.052 x 9 / 1.052 mV.
+  EXPECT_NEAR(c.report.excitatory.resting_mv, 0.052 * 9 / 1.052, 1e-6);
+  EXPECT_NEAR(c.excitatory.bias, 0.052 * 9 / 1.052 * (1 - f * f), 1e-9);
+  // The inhibitory neurons and the current jumps do not change.
+  EXPECT_NEAR(c.inhibitory.dv, 1 - 0.99 * 0.99, 1e-12);
+  EXPECT_NEAR(c.input_weights(0, 1), 0.1064, 1e-6);
+  // Default: mid-grey, 127.5 / 4 Hz.
+  EXPECT_DOUBLE_EQ(map_to_current(small_expert(), builtin_profile("loihi1")).report.mean_input_rate_hz, 31.875);
 }
 
 TEST(CurrentMapping, ProgrammableNeuronsKeepTheTimer) {

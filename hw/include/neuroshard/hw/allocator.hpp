@@ -2,6 +2,8 @@
 // The core allocator. Every population of every partition (expert) gets its own cores: the
 // smallest number of equal parts for which each part fits one core's compartments, input axons,
 // output axons, synapse memory and (with ThresholdPolicy::SplitCores) threshold configurations.
+// Where a core's threshold configurations are limited, a population's neurons are ordered by
+// threshold before they are cut into parts, so that each core holds a narrow range of them.
 // The cores are then placed on the chips' meshes (placement.hpp). The allocation records which
 // limit forced each split.
 #include <cstdint>

@@ -5,6 +5,9 @@
 //    potential other than the reset becomes a constant bias;
 //  - a conductance jump w on a channel with reversal E becomes a current jump
 //    w (dt/tau_m) (E - v_ref): the driving force is frozen at a reference voltage v_ref;
+//  - the excitatory neurons' mean input conductance g (from their weights and a mean input
+//    rate) stays in the leak: tau_m dv/dt = (E_rest - v) + g (v_ref - v) + currents, i.e. a
+//    faster leak toward a higher resting potential, exact when the conductance is at its mean;
 //  - one synaptic current per compartment: inhibition (tau_gi) shares the excitatory current's
 //    decay (tau_ge), its weight rescaled so that each spike delivers the same charge;
 //  - the inhibitory reversal potential becomes a lower bound of v (v_min), which the
@@ -37,12 +40,17 @@ struct MappingOptions {
   double hw_dt_ms = 0;                            // 0: automatic (see above)
   std::optional<double> v_ref_excitatory_mv{};    // default: midway between rest and the mean threshold
   std::optional<double> v_ref_inhibitory_mv{};
+  // The mean input rate behind the mean-conductance leak; default: mid-grey (127.5 / 4 Hz), the
+  // centre of the reference's patch-normalised rate coding. 0 switches the correction off.
+  std::optional<double> mean_input_rate_hz{};
   bool reversal_floor = true;                     // v_min at the inhibitory reversal potential
   TimerPolicy timer = TimerPolicy::Automatic;
 };
 
 struct PopulationMapping {
   double v_ref_mv = 0;                  // where the driving forces are frozen
+  double mean_conductance = 0;          // kept in the leak (dimensionless, like g_e)
+  double resting_mv = 0;                // relative to reset, with the mean conductance
   double excitatory_drive_mv = 0;       // E_exc - v_ref
   double inhibitory_drive_mv = 0;       // E_inh - v_ref
   double v_min_mv = 0;                  // relative to reset; -inf without a floor
@@ -54,6 +62,7 @@ struct PopulationMapping {
 struct MappingReport {
   double reference_dt_ms = 0, hw_dt_ms = 0;
   std::string time_step_reason;
+  double mean_input_rate_hz = 0;
   PopulationMapping excitatory, inhibitory;
   double inhibition_charge_factor = 0;  // (1 - F_ge) / (1 - f_gi): the rescaling of inhibitory weights
   std::string timer;                    // how the excitatory timer is represented
