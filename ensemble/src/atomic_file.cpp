@@ -17,6 +17,18 @@ namespace {
   throw Error(fmt::format("cannot write '{}': {} failed: {}", path.string(), step, std::strerror(error_number)));
 }
 
+// Makes the rename itself durable: until the folder's entry reaches the disk, a power cut could
+// bring back the old file (never a partial one: the content was flushed before the rename).
+void sync_folder_of(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  const int descriptor = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (descriptor < 0) return;  // a folder that cannot be opened for reading cannot be synced either
+  const int result = ::fsync(descriptor);
+  const int error_number = errno;
+  ::close(descriptor);
+  if (result != 0 && error_number != EINVAL) fail_io(folder, "fsync of the folder", error_number);
+}
+
 // Owns the descriptor of the temporary file; removes the file unless the write was committed.
 class TemporaryFile {
  public:
@@ -59,6 +71,7 @@ class TemporaryFile {
                               error.message()));
     }
     committed_ = true;
+    sync_folder_of(target);
   }
 
  private:

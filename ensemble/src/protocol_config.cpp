@@ -262,6 +262,11 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
   if (auto gt = top.table("ground_truth")) {
     c.tolerance = gt->count("tolerance", 0, 0, 100000);
     if (gt->has("also_tolerance")) c.also_tolerance = gt->count("also_tolerance", 0, 0, 100000);
+    if (auto file = gt->optional<std::string>("file")) {
+      if (gt->has("tolerance") || gt->has("also_tolerance"))
+        gt->fail_field("file", "excludes 'tolerance' and 'also_tolerance': the file says which places are correct");
+      c.truth_file = *file;
+    }
     gt->finish();
   }
   if (auto network = top.table("network")) read_network(*network, c.expert);

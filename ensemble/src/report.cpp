@@ -432,12 +432,20 @@ void write_report(const std::filesystem::path& folder, std::span<const MethodRes
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw Error(fmt::format("cannot create result folder '{}': {}", folder.string(), error.message()));
-  write_file_atomically(folder / "results.json", results_to_json(results).dump(2) + '\n');
   write_file_atomically(folder / "results.csv", results_csv(results));
   write_file_atomically(folder / "pr_curve.png", pr_curve_png(results));
   write_file_atomically(folder / "pr_curve.svg", pr_curve_svg(results));
   write_file_atomically(folder / "recall_at_n.png", recall_at_n_png(results));
   write_file_atomically(folder / "recall_at_n.svg", recall_at_n_svg(results));
+  write_file_atomically(folder / "results.json", results_to_json(results).dump(2) + '\n');
+}
+
+void remove_report(const std::filesystem::path& folder) {
+  for (const char* name : {"results.json", "results.csv", "pr_curve.png", "pr_curve.svg", "recall_at_n.png", "recall_at_n.svg"}) {
+    std::error_code error;
+    std::filesystem::remove(folder / name, error);
+    if (error) throw Error(fmt::format("cannot remove '{}': {}", (folder / name).string(), error.message()));
+  }
 }
 
 }  // namespace neuroshard::ensemble

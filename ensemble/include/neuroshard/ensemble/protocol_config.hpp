@@ -47,6 +47,9 @@ struct ProtocolConfig {
 
   std::size_t tolerance = 0;                  // ground truth: |query - place| <= tolerance
   std::optional<std::size_t> also_tolerance;  // a second tolerance to report (e.g. 0)
+  // Instead of a tolerance: a 0/1 CSV matrix, one row per query place and one column per
+  // reference place, over every place of the data (resolved against the data root).
+  std::optional<std::filesystem::path> truth_file;
 
   ExpertConfig expert;
   std::vector<std::uint32_t> theta_h_grid{0, 5, 10, 20, 40, 60, 80, 100, 120, 140, 160, 180, 200};

@@ -64,8 +64,12 @@ std::vector<std::uint8_t> pr_curve_png(std::span<const MethodResult> results);
 std::string recall_at_n_svg(std::span<const MethodResult> results);
 std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results);
 
-// Writes results.json, results.csv, pr_curve.png, pr_curve.svg, recall_at_n.png and
-// recall_at_n.svg into `folder` (created when missing).
+// Writes results.csv, pr_curve.png, pr_curve.svg, recall_at_n.png, recall_at_n.svg and, last,
+// results.json into `folder` (created when missing): a results.json is only ever beside the
+// complete set.
 void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results);
+
+// Removes the files write_report writes, results.json first.
+void remove_report(const std::filesystem::path& folder);
 
 }  // namespace neuroshard::ensemble
