@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -74,12 +76,42 @@ std::vector<std::uint8_t> patch_normalise_8bit(std::span<const std::uint8_t> gre
 
 namespace {
 
+// A JPEG cut short still decodes (the decoder only warns and fills the rest with grey), so its
+// end is checked: the entropy-coded data after the last start-of-scan marker (FF DA) cannot hold
+// an FF D9 other than the end-of-image marker, which a complete file has.
+bool is_truncated_jpeg(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() < 3 || bytes[0] != 0xFF || bytes[1] != 0xD8 || bytes[2] != 0xFF) return false;  // not a JPEG
+  std::size_t last_scan = std::string::npos;
+  for (std::size_t i = 0; i + 1 < bytes.size(); ++i)
+    if (bytes[i] == 0xFF && bytes[i + 1] == 0xDA) last_scan = i;
+  if (last_scan == std::string::npos) return true;
+  for (std::size_t i = last_scan + 2; i + 1 < bytes.size(); ++i)
+    if (bytes[i] == 0xFF && bytes[i + 1] == 0xD9) return false;
+  return true;
+}
+
+// A PNG ends with its IEND chunk (type "IEND" and that chunk's fixed CRC AE 42 60 82). Checking
+// for it first also keeps the decoder from printing its own complaint about a short file.
+bool is_truncated_png(const std::vector<std::uint8_t>& bytes) {
+  constexpr std::uint8_t kSignature[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+  constexpr std::uint8_t kEnd[] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  if (bytes.size() < sizeof kSignature || !std::equal(std::begin(kSignature), std::end(kSignature), bytes.begin()))
+    return false;  // not a PNG
+  return std::search(bytes.begin(), bytes.end(), std::begin(kEnd), std::end(kEnd)) == bytes.end();
+}
+
 cv::Mat read_colour_image(const std::filesystem::path& file) {
   std::error_code error;
   if (!std::filesystem::exists(file, error)) fail_data("image file {} does not exist", file.string());
   if (std::filesystem::is_directory(file, error)) fail_data("{} is a folder, expected an image file", file.string());
-  if (!std::ifstream(file, std::ios::binary)) fail_data("image file {} cannot be opened for reading", file.string());
-  cv::Mat colour = cv::imread(file.string(), cv::IMREAD_COLOR);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail_data("image file {} cannot be opened for reading", file.string());
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail_data("image file {} cannot be read", file.string());
+  if (bytes.empty()) fail_data("image file {} is empty", file.string());
+  if (is_truncated_jpeg(bytes)) fail_data("JPEG image {} is truncated or corrupt: it has no end-of-image marker", file.string());
+  if (is_truncated_png(bytes)) fail_data("PNG image {} is truncated or corrupt: it has no IEND chunk", file.string());
+  cv::Mat colour = cv::imdecode(bytes, cv::IMREAD_COLOR);
   if (colour.empty()) fail_data("{} is not an image OpenCV can decode", file.string());
   return colour;
 }

@@ -144,8 +144,12 @@ Traverse traverse_from_list(const fs::path& list_file, std::string name) {
     const fs::path listed(entry);
     fs::path file = listed.is_absolute() ? listed : base / listed;
     std::error_code error;
-    if (!fs::is_regular_file(file, error)) {
+    if (!fs::exists(file, error)) {
       fail_data("image list {}, line {}: image {} does not exist", list_file.string(), line, file.string());
+    }
+    if (!fs::is_regular_file(file, error)) {
+      fail_data("image list {}, line {}: image {} is not a regular file, expected an image file", list_file.string(),
+                line, file.string());
     }
     traverse.files.push_back(std::move(file));
   }
