@@ -442,13 +442,40 @@ void VprPipeline::evaluate() {
                           {"assigned_neurons", assigned},
                           {"hyperactive_neurons", hyperactive}});
   }
+  // Neuron precision (the paper's comparison): of the test queries that made a neuron fire, the
+  // fraction that show the neuron's own place; hyperactive neurons against the others.
+  struct PrecisionSum {
+    double sum = 0.0;
+    std::size_t neurons = 0;
+  } hyper, other;
+  for (std::size_t i = 0; i < experts.size(); ++i)
+    for (std::size_t e = 0; e < experts[i].assignment.size(); ++e) {
+      if (experts[i].assignment[e] == kUnassigned) continue;
+      const std::size_t own = experts[i].first_place - config_.test.first + static_cast<std::size_t>(experts[i].assignment[e]);
+      std::size_t fired = 0, right = 0;
+      for (Eigen::Index q = 0; q < queries[i].rows(); ++q)
+        if (queries[i](q, static_cast<Eigen::Index>(e)) > 0) {
+          ++fired;
+          right += static_cast<std::size_t>(q) >= (own > config_.tolerance ? own - config_.tolerance : 0) &&
+                   static_cast<std::size_t>(q) <= own + config_.tolerance;
+        }
+      if (fired == 0) continue;
+      PrecisionSum& bucket = theta_h_ > 0 && activity[i][e] >= theta_h_ ? hyper : other;
+      bucket.sum += double(right) / double(fired);
+      ++bucket.neurons;
+    }
+  const json neuron_precision = {
+      {"definition", "per assigned neuron that fired at a test query: correct queries / queries at which it fired; "
+                     "mean over neurons"},
+      {"hyperactive", {{"neurons", hyper.neurons}, {"mean_precision", hyper.neurons ? hyper.sum / double(hyper.neurons) : 0.0}}},
+      {"other", {{"neurons", other.neurons}, {"mean_precision", other.neurons ? other.sum / double(other.neurons) : 0.0}}}};
   json test_curve = json::array();
   const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
   for (std::uint32_t theta : config_.theta_h_grid) {
     const FusedScores fused = fuse(answers, config_.test.first, n, theta, config_.fusion, n);
     test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
   }
-  const json diagnostics = {{"theta_h", theta_h_}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
+  const json diagnostics = {{"theta_h", theta_h_}, {"neuron_precision", neuron_precision}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
                             {"theta_h_curve_calibration", calibration.at("curve")}};
   write_file_atomically(out_ / "diagnostics.json", diagnostics.dump(2));
   record_stage_time("evaluate", seconds_since(start));
