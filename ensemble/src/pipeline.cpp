@@ -342,12 +342,16 @@ void VprPipeline::evaluate() {
   const json calibration = read_json(out_ / "calibration.json", "evaluate");
   theta_h_ = calibration.at("theta_h").get<std::uint32_t>();
   const auto experts = load_experts(false);
-  const auto record = responses(false, Pass::Record, "record");
+  // The record pass only matters when neurons are masked or weighted by their activity: with
+  // theta_h = 0 and mean-count fusion it is skipped (and so is the theta_h curve below).
+  const bool record_needed = theta_h_ > 0 || config_.fusion == FusionRule::InverseActivity;
+  const auto record = record_needed ? responses(false, Pass::Record, "record") : std::vector<SpikeCounts>{};
   const auto queries = responses(false, Pass::Query, "test queries");
   const std::size_t n = config_.test.size();
   std::vector<std::vector<std::uint32_t>> activity;
   std::vector<ExpertAnswers> answers;
-  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
+  for (std::size_t i = 0; i < experts.size(); ++i)
+    activity.push_back(record_needed ? place_activity(record[i]) : std::vector<std::uint32_t>(config_.expert.excitatory, 0));
   for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
 
   struct Scored {
@@ -471,7 +475,7 @@ void VprPipeline::evaluate() {
       {"other", {{"neurons", other.neurons}, {"mean_precision", other.neurons ? other.sum / double(other.neurons) : 0.0}}}};
   json test_curve = json::array();
   const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
-  for (std::uint32_t theta : config_.theta_h_grid) {
+  for (std::uint32_t theta : record_needed ? config_.theta_h_grid : std::vector<std::uint32_t>{}) {
     const FusedScores fused = fuse(answers, config_.test.first, n, theta, config_.fusion, n);
     test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
   }
