@@ -2,13 +2,25 @@
 // `neuroshard hw ...` (hardware mapping). Argument parsing and output only; the work is in the
 // libraries.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "neuroshard/core/error.hpp"
+#include "interrupt.hpp"
 #include "vpr_command.hpp"
+
+namespace {
+// Messages quoted from libraries may hold line breaks; the error stays one line.
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"neuroshard: event-driven spiking-network simulator"};
@@ -16,13 +28,22 @@ int main(int argc, char** argv) {
   bool verbose = false;
   neuroshard::tools::add_vpr_command(app, verbose);
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+  // Log lines go to stderr with the errors; stdout carries only the results.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("neuroshard"));
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  // Every failure ends with one line on stderr that says what is wrong, and a non-zero status:
+  // 2 for a mistake on the command line, 1 for anything else, 130 when interrupted.
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "neuroshard: error: " << one_line(e.what()) << " (see --help)\n";
+    return 2;
+  } catch (const neuroshard::tools::Interrupted& e) {
+    std::cerr << "neuroshard: " << one_line(e.what()) << "\n";
+    return 130;
   } catch (const std::exception& e) {
-    std::cerr << "\nneuroshard: error: " << e.what() << "\n";
+    std::cerr << "neuroshard: error: " << one_line(e.what()) << "\n";
     return 1;
   }
   return 0;

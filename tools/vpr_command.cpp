@@ -11,6 +11,7 @@
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
+#include "interrupt.hpp"
 #include "progress_bar.hpp"
 
 #ifndef NEUROSHARD_DEFAULT_CONFIG
@@ -42,14 +43,23 @@ void run_stage(const std::string& stage, const VprOptions& options) {
   spdlog::info("protocol '{}' from {}, data under {}, output in {}", config.protocol, config_file.string(),
                config.data_root.string(), out.string());
   auto bar = std::make_shared<ProgressBar>(!options.no_progress);
+  // Progress is reported after every presentation: the place to stop when asked to.
   ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
+    throw_if_interrupted();
     bar->update(s, done, total);
   }, options.experts);
-  if (stage == "run") pipeline.run();
-  if (stage == "train") pipeline.train();
-  if (stage == "record") pipeline.record();
-  if (stage == "calibrate") pipeline.calibrate();
-  if (stage == "evaluate") pipeline.evaluate();
+  const InterruptHandler interrupts;
+  try {
+    if (stage == "run") pipeline.run();
+    if (stage == "train") pipeline.train();
+    if (stage == "record") pipeline.record();
+    if (stage == "calibrate") pipeline.calibrate();
+    if (stage == "evaluate") pipeline.evaluate();
+  } catch (const Interrupted&) {
+    bar->finish();
+    throw Interrupted(fmt::format("interrupted; what was finished is kept in {}: run the same command again to resume",
+                                  out.string()));
+  }
   bar->finish();
   if (stage == "run" || stage == "evaluate") {
     std::cout << ensemble::comparison_table(pipeline.results());
@@ -78,7 +88,7 @@ void add_vpr_command(CLI::App& app, bool& verbose) {
         ->check(CLI::ExistingDirectory);
     command->add_option("--experts", options->experts,
                         "Folder of trained experts (default: OUT/experts); experts trained once serve every test-time variant");
-    command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
     command->add_flag("--no-progress", options->no_progress, "No progress bar");
     command->add_flag("--verbose,-v", verbose, "More log output");
   };
