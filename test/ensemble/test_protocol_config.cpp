@@ -353,6 +353,18 @@ INSTANTIATE_TEST_SUITE_P(
         Mistake{"test = [25, 111]", "test = [-1, 111]", "places.test", "expected [first, last) as two non-negative"},
         Mistake{"test = [25, 111]", "test = [25]", "places.test", "expected [first, last) as two non-negative"}));
 
+TEST(ProtocolConfig, AGroundTruthFileReplacesTheTolerance) {
+  const std::string with_file = edited(kFull, "tolerance = 2\nalso_tolerance = 0", "file = \"truth.csv\"");
+  const ProtocolConfig c = parse(with_file);
+  ASSERT_TRUE(c.truth_file.has_value());
+  EXPECT_EQ(*c.truth_file, fs::path("truth.csv"));
+  EXPECT_FALSE(parse(kFull).truth_file.has_value());
+  EXPECT_CONTAINS(error_of(edited(with_file, "file = \"truth.csv\"", "file = \"truth.csv\"\ntolerance = 1")),
+                  "field 'ground_truth.file' excludes 'tolerance' and 'also_tolerance'");
+  EXPECT_CONTAINS(error_of(edited(with_file, "file = \"truth.csv\"", "file = 3")),
+                  "field 'ground_truth.file' is 3, expected a string");
+}
+
 TEST(ProtocolConfig, OverlappingCalibrationAndTestPlacesAreRefused) {
   const std::string message = error_of(edited(kFull, "test = [25, 111]", "test = [20, 111]"));
   EXPECT_CONTAINS(message, "cfg.toml");

@@ -1,0 +1,294 @@
+// The whole place-recognition pipeline on a few Corridor places with tiny experts: every file
+// appears, the results parse, a second run resumes from the files without retraining and gives
+// the same numbers, a lost expert is retrained alone, files that do not fit the configuration are
+// refused, a ground-truth file gives the numbers of the tolerance it encodes, and a failed run
+// leaves no results behind.
+#include "neuroshard/ensemble/pipeline.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "neuroshard/ensemble/model_file.hpp"
+
+namespace neuroshard::ensemble {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kData = NEUROSHARD_SHARED_DATA;
+
+// Calibration places 0..3 (experts 0: 0..2, 1: 3), test places 4..9 (experts 2: 4..6, 3: 7..9).
+std::string config_text(const std::string& extra_training = "", const std::string& ground_truth = "tolerance = 1") {
+  return R"(protocol = "corridor-tiny"
+seed = 5
+threads = 1
+[data]
+root = ")" + kData + R"("
+reference = { folder = "corridor/ref", pattern = "*.jpg" }
+query = { folder = "corridor/query", pattern = "*.jpg" }
+[places]
+calibration = [0, 4]
+test = [4, 10]
+block_size = 3
+[ground_truth]
+)" + ground_truth + R"(
+[network]
+excitatory = 12
+[training]
+epochs = 2
+assignment_epochs = 1
+initial_rest_ms = 50
+)" + extra_training + R"(
+[regularisation]
+theta_h_grid = [0, 2, 4]
+[evaluation]
+sequence_lengths = [2]
+single_snn = true
+)";
+}
+
+ProtocolConfig tiny_config(const std::string& extra_training = "", const std::string& ground_truth = "tolerance = 1") {
+  return parse_protocol_config(config_text(extra_training, ground_truth), "toml", "tiny.toml", "/");
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// results.json without what differs from run to run (the wall-clock seconds).
+json result_numbers(const fs::path& out) {
+  json document = json::parse(read(out / "results.json"));
+  for (json& entry : document.at("results")) entry.erase("stage_seconds");
+  return document;
+}
+
+struct FileState {
+  fs::file_time_type written;
+  std::string bytes;
+  friend bool operator==(const FileState&, const FileState&) = default;
+};
+
+std::map<std::string, FileState> files_in(const fs::path& folder) {
+  std::map<std::string, FileState> state;
+  for (const auto& entry : fs::directory_iterator(folder))
+    state[entry.path().filename().string()] = {fs::last_write_time(entry.path()), read(entry.path())};
+  return state;
+}
+
+std::vector<fs::path> temporary_files(const fs::path& folder) {
+  std::vector<fs::path> found;
+  for (const auto& entry : fs::recursive_directory_iterator(folder))
+    if (entry.path().extension() == ".tmp") found.push_back(entry.path());
+  return found;
+}
+
+class Pipeline : public ::testing::Test {
+ protected:
+  // One trained output folder shared by the tests of this suite (training is the slow part).
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("neuroshard-pipeline-" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    VprPipeline first(tiny_config(), root_ / "first", [](const std::string& stage, std::size_t done, std::size_t total) {
+      if (stage == "train") first_train_total_ = total;
+    });
+    first.run();
+    first_theta_h_ = first.theta_h();
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // A copy of the first run's output folder to change freely.
+  fs::path copy_of_first(const std::string& name) const {
+    const fs::path copy = root_ / name;
+    fs::remove_all(copy);
+    fs::copy(root_ / "first", copy, fs::copy_options::recursive);
+    return copy;
+  }
+
+  static fs::path root_;
+  static std::size_t first_train_total_;
+  static std::uint32_t first_theta_h_;
+};
+
+fs::path Pipeline::root_;
+std::size_t Pipeline::first_train_total_ = 0;
+std::uint32_t Pipeline::first_theta_h_ = 0;
+
+TEST_F(Pipeline, WritesEveryFileAndParsableResults) {
+  const fs::path out = root_ / "first";
+  // 2 epochs x 1 reference traverse x 10 places.
+  EXPECT_EQ(first_train_total_, 20u);
+  for (const char* name : {"expert-0000.nsx", "expert-0001.nsx", "expert-0002.nsx", "expert-0003.nsx", "single-snn.nsx"})
+    EXPECT_TRUE(fs::exists(out / "experts" / name)) << name;
+  for (int block = 0; block < 4; ++block)
+    for (const char* pass : {"record", "query"})
+      EXPECT_TRUE(fs::exists(out / "counts" / fmt::format("{}-{:04d}.nsc", pass, block))) << pass << block;
+  for (const char* name : {"calibration.json", "diagnostics.json", "stages.json", "results.json", "results.csv",
+                           "pr_curve.png", "pr_curve.svg", "recall_at_n.png", "recall_at_n.svg"})
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  EXPECT_TRUE(temporary_files(out).empty());
+
+  const ExpertModel expert = load_expert(out / "experts" / "expert-0003.nsx", tiny_config().expert.training_hash());
+  EXPECT_EQ(expert.block, 3u);
+  EXPECT_EQ(expert.first_place, 7u);
+  EXPECT_EQ(expert.places, 3u);
+  EXPECT_EQ(expert.seed, 5u);
+
+  const json document = json::parse(read(out / "results.json"));
+  EXPECT_EQ(document.at("format"), "neuroshard-results");
+  const json& results = document.at("results");
+  // sad, hyperactive kept, regularised, regularised + sequence L=2, single SNN.
+  ASSERT_EQ(results.size(), 5u);
+  EXPECT_EQ(results[0].at("method"), "sad");
+  for (const json& entry : results) {
+    SCOPED_TRACE(entry.at("method").get<std::string>());
+    EXPECT_EQ(entry.at("protocol"), "corridor-tiny");
+    EXPECT_EQ(entry.at("queries"), 6);
+    EXPECT_EQ(entry.at("places"), 6);
+    EXPECT_EQ(entry.at("ground_truth"), "same place index, tolerance 1");
+    EXPECT_EQ(entry.at("seed"), 5);
+    const double p = entry.at("p_at_100r").get<double>();
+    EXPECT_GE(p, 0.0);
+    EXPECT_LE(p, 1.0);
+    EXPECT_GE(entry.at("recall_at").at("25").get<double>(), p);
+    for (const char* stage : {"train", "record", "calibrate", "evaluate"}) EXPECT_TRUE(entry.at("stage_seconds").contains(stage));
+  }
+  const json calibration = json::parse(read(out / "calibration.json"));
+  EXPECT_EQ(calibration.at("theta_h").get<std::uint32_t>(), first_theta_h_);
+  EXPECT_EQ(calibration.at("curve").size(), 3u);
+}
+
+TEST_F(Pipeline, ASecondRunResumesWithoutRetrainingAndGivesTheSameNumbers) {
+  const fs::path out = copy_of_first("again");
+  const auto experts_before = files_in(out / "experts");
+  const auto counts_before = files_in(out / "counts");
+  std::size_t train_total = 99;
+  VprPipeline again(tiny_config(), out, [&](const std::string& stage, std::size_t, std::size_t total) {
+    if (stage == "train") train_total = total;
+  });
+  again.run();
+  EXPECT_EQ(train_total, 0u);  // nothing left to train
+  EXPECT_EQ(files_in(out / "experts"), experts_before);
+  EXPECT_EQ(files_in(out / "counts"), counts_before);
+  EXPECT_EQ(result_numbers(out), result_numbers(root_ / "first"));
+  EXPECT_EQ(again.theta_h(), first_theta_h_);
+}
+
+TEST_F(Pipeline, ALostExpertIsRetrainedAloneToTheSameModel) {
+  const fs::path out = copy_of_first("lost");
+  const std::string lost = read(out / "experts" / "expert-0002.nsx");
+  fs::remove(out / "experts" / "expert-0002.nsx");
+  fs::remove(out / "counts" / "record-0002.nsc");
+  fs::remove(out / "counts" / "query-0002.nsc");
+  auto others_before = files_in(out / "experts");
+  std::size_t train_total = 0;
+  VprPipeline resumed(tiny_config(), out, [&](const std::string& stage, std::size_t, std::size_t total) {
+    if (stage == "train") train_total = total;
+  });
+  resumed.run();
+  EXPECT_EQ(train_total, 6u);  // 2 epochs x 3 places of expert 2
+  EXPECT_EQ(read(out / "experts" / "expert-0002.nsx"), lost);  // bit for bit the same expert
+  auto others_after = files_in(out / "experts");
+  others_after.erase("expert-0002.nsx");
+  others_before.erase("expert-0002.nsx");
+  EXPECT_EQ(others_after, others_before);
+  EXPECT_EQ(result_numbers(out), result_numbers(root_ / "first"));
+}
+
+TEST_F(Pipeline, ExpertsOfAnotherConfigurationAreRefusedAndNoResultsAreLeft) {
+  const fs::path out = copy_of_first("other-config");
+  // Another training schedule: the stored hash differs.
+  try {
+    VprPipeline(tiny_config("rest_ms = 120"), out).run();
+    ADD_FAILURE() << "experts of another configuration were used";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find((out / "experts" / "expert-0000.nsx").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not match this configuration"), std::string::npos) << e.what();
+  }
+  // The run failed: the old results must not pass for its results.
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  EXPECT_FALSE(fs::exists(out / "diagnostics.json"));
+}
+
+TEST_F(Pipeline, ExpertsOfAnotherSeedOrOtherPlacesAreRefused) {
+  const fs::path out = copy_of_first("other-seed");
+  std::string text = config_text();
+  text.replace(text.find("seed = 5"), 8, "seed = 6");
+  try {
+    VprPipeline(parse_protocol_config(text, "toml", "tiny.toml", "/"), out).train();
+    ADD_FAILURE() << "experts of another seed were used";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("expert-0000.nsx holds expert 0 of places 0..2 with seed 5; the configuration "
+                                         "expects expert 0 of places 0..2 with seed 6"),
+              std::string::npos)
+        << e.what();
+  }
+  text = config_text();
+  text.replace(text.find("block_size = 3"), 14, "block_size = 2");
+  try {
+    VprPipeline(parse_protocol_config(text, "toml", "tiny.toml", "/"), out).train();
+    ADD_FAILURE() << "experts of other place blocks were used";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("expects expert 0 of places 0..1"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Pipeline, ACorruptExpertIsNamedBeforeAnyWork) {
+  const fs::path out = copy_of_first("corrupt");
+  std::string bytes = read(out / "experts" / "expert-0001.nsx");
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x40);
+  std::ofstream(out / "experts" / "expert-0001.nsx", std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    VprPipeline(tiny_config(), out).run();
+    ADD_FAILURE() << "a corrupt expert was used";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("expert-0001.nsx is corrupted"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+}
+
+TEST_F(Pipeline, AGroundTruthFileGivesTheNumbersOfTheToleranceItEncodes) {
+  // Every place of the Corridor data: a query matches the places within 1 of its index.
+  const fs::path truth = root_ / "truth.csv";
+  {
+    std::ofstream csv(truth);
+    constexpr int kPlaces = 111;
+    for (int q = 0; q < kPlaces; ++q)
+      for (int p = 0; p < kPlaces; ++p) csv << (std::abs(q - p) <= 1 ? '1' : '0') << (p + 1 < kPlaces ? ',' : '\n');
+  }
+  const fs::path out = root_ / "truth-file";
+  VprPipeline(tiny_config("", "file = \"" + truth.string() + "\""), out, {}, root_ / "first" / "experts").run();
+  json with_file = result_numbers(out), with_tolerance = result_numbers(root_ / "first");
+  for (json* document : {&with_file, &with_tolerance})
+    for (json& entry : document->at("results")) entry.erase("ground_truth");
+  EXPECT_EQ(with_file, with_tolerance);
+  EXPECT_EQ(json::parse(read(out / "results.json")).at("results")[0].at("ground_truth"),
+            "ground-truth file " + truth.string());
+}
+
+TEST_F(Pipeline, AGroundTruthFileOfTheWrongShapeIsNamedBeforeTraining) {
+  const fs::path truth = root_ / "small-truth.csv";
+  std::ofstream(truth) << "1,0\n0,1\n";
+  const fs::path out = root_ / "wrong-truth";
+  try {
+    VprPipeline(tiny_config("", "file = \"" + truth.string() + "\""), out).run();
+    ADD_FAILURE() << "a 2 x 2 ground truth was taken for 111 places";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(truth.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("111"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));  // nothing was written at all
+}
+
+}  // namespace
+}  // namespace neuroshard::ensemble
