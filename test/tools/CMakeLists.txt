@@ -1,0 +1,11 @@
+# Tests of the neuroshard program itself: they run the built binary, as a user would.
+if(NOT TARGET neuroshard)
+  return()
+endif()
+file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${TESTS})
+  get_filename_component(name ${source} NAME_WE)
+  neuroshard_test(tools_${name} SOURCES ${source} LIBS neuroshard::ensemble)
+  target_compile_definitions(tools_${name} PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>")
+  add_dependencies(tools_${name} neuroshard)
+endforeach()
