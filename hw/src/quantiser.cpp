@@ -37,8 +37,9 @@ double choose_scale(std::vector<ScaleLimit> limits, double v_min_mv, bool v_min_
   }
   if (v_min_power_of_two && std::isfinite(v_min_mv) && v_min_mv < 0) {
     const int k = std::min(fixed::kStateBits - 1, int(std::floor(std::log2(-v_min_mv * scale + 1.0) + 1e-12)));
-    scale = (std::ldexp(1.0, k) - 1.0) / -v_min_mv;
-    reason += fmt::format(", lowered so that v_min is -(2^{} - 1)", k);
+    const double lowered = (std::ldexp(1.0, k) - 1.0) / -v_min_mv;
+    if (lowered < scale * (1 - 1e-12)) reason += fmt::format(", lowered so that v_min is -(2^{} - 1)", k);
+    scale = lowered;
   }
   return scale;
 }

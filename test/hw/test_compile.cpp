@@ -1,0 +1,101 @@
+// The hardware compiler end to end: experts in, a report out, the fixed-point experts runnable
+// and their queries priced.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "neuroshard/core/random.hpp"
+#include "neuroshard/hw/compile.hpp"
+
+using namespace neuroshard;
+using namespace neuroshard::hw;
+
+namespace {
+
+// Full-size synthetic experts (784 -> 400) from random smooth patterns.
+std::vector<ExpertNetwork> experts(std::size_t count) {
+  std::vector<ExpertNetwork> out;
+  for (std::size_t e = 0; e < count; ++e) {
+    RandomStream rng(11, {e});
+    std::vector<std::vector<float>> prototypes(25, std::vector<float>(784));
+    for (auto& p : prototypes) {
+      const double fx = 1 + 3 * rng.uniform(), fy = 1 + 3 * rng.uniform(), phase = 6.283 * rng.uniform();
+      for (std::size_t i = 0; i < 784; ++i)
+        p[i] = float(0.5 + 0.5 * std::sin(fx * double(i % 28) / 28.0 * 6.283 + fy * double(i / 28) / 28.0 * 6.283 + phase));
+    }
+    SyntheticExpertOptions o;
+    o.seed = 100 + e;
+    out.push_back(synthetic_expert(prototypes, o));
+    out.back().name = "expert" + std::to_string(e);
+  }
+  return out;
+}
+
+std::vector<std::vector<float>> queries(std::size_t count) {
+  std::vector<std::vector<float>> rates;
+  RandomStream rng(5, {1});
+  for (std::size_t q = 0; q < count; ++q) {
+    rates.emplace_back();
+    for (std::size_t i = 0; i < 784; ++i) rates.back().push_back(float(64 * rng.uniform()));
+  }
+  return rates;
+}
+
+}  // namespace
+
+TEST(Compile, TwoExpertsOnLoihi1) {
+  const auto nets = experts(2);
+  HardwareReport report = compile(nets, builtin_profile("loihi1"));
+  ASSERT_EQ(report.experts.size(), 2u);
+  // 7 excitatory cores (synapse memory) + 1 inhibitory core per expert, all on one chip.
+  EXPECT_EQ(report.allocation.cores.size(), 16u);
+  EXPECT_EQ(report.allocation.chips, 1);
+  EXPECT_EQ(report.allocation.partitions[1].populations[1].limit, "synapse_memory_bits");
+  const auto& fixed = report.experts[0].forms.fixed;
+  EXPECT_EQ(fixed.dt_ms, 0.2);
+  EXPECT_FALSE(fixed.report.populations[0].thresholds.representable);  // 8 per core of 58
+  EXPECT_LE(fixed.report.populations[0].thresholds.max_abs_error_mv, 0.5);
+
+  const std::vector<std::vector<float>> q = queries(2);
+  const CostReport& cost = measure_queries(report, q, {100, 200, 100});
+  EXPECT_EQ(cost.queries, 2u);
+  EXPECT_EQ(cost.counts.steps, 2u * 1500u);  // 300 ms per query at 0.2 ms
+  EXPECT_GT(cost.counts.input_spikes, 0u);
+  EXPECT_GT(cost.counts.spikes, 0u);
+  // Every input spike reaches 400 excitatory synapses in each of the two experts.
+  EXPECT_GE(cost.counts.synaptic_ops, cost.counts.input_spikes * 400);
+  EXPECT_EQ(cost.counts.neuron_updates_active + cost.counts.neuron_updates_inactive, 2u * 800u * cost.counts.steps);
+  EXPECT_GT(cost.dynamic_energy_j(), 0.0);
+  EXPECT_GT(cost.static_energy_j(), 0.0);
+  EXPECT_GT(cost.latency_s(), cost.barrier_time_s);
+  std::printf("%s\n", report.to_table().c_str());
+
+  const auto j = nlohmann::json::parse(report.to_json().dump());
+  EXPECT_EQ(j["profile"]["name"], "loihi1");
+  EXPECT_EQ(j["experts"][0]["mapping"]["hw_dt_ms"], 0.2);
+  EXPECT_EQ(j["allocation"]["total"]["cores"], 16);
+  EXPECT_GT(j["queries"]["per_query"]["dynamic_energy_j"].get<double>(), 0.0);
+  EXPECT_NE(report.to_table().find("split forced by"), std::string::npos);
+}
+
+TEST(Compile, ThresholdSplitPolicyKeepsEveryTheta) {
+  const auto nets = experts(1);
+  CompileOptions o;
+  o.quantiser.thresholds = ThresholdPolicy::SplitCores;
+  o.allocation.thresholds = ThresholdPolicy::SplitCores;
+  const HardwareReport report = compile(nets, builtin_profile("loihi1"), o);
+  const auto& exc = report.allocation.partitions[0].populations[1];
+  EXPECT_EQ(exc.cores.size(), 50u);  // 400 distinct thresholds, 8 per core
+  EXPECT_EQ(exc.limit, "threshold_configurations");
+  EXPECT_TRUE(report.experts[0].forms.fixed.report.populations[0].thresholds.representable);
+}
+
+TEST(Compile, Loihi2KeepsTheTimerAndEveryTheta) {
+  const auto nets = experts(1);
+  const HardwareReport report = compile(nets, builtin_profile("loihi2"));
+  EXPECT_EQ(report.allocation.cores.size(), 5u);  // 4 excitatory + 1 inhibitory
+  const auto& fixed = report.experts[0].forms.fixed;
+  EXPECT_EQ(fixed.excitatory.holdoff_steps, 250);
+  EXPECT_TRUE(fixed.report.populations[0].thresholds.representable);
+}
