@@ -7,8 +7,9 @@
 //   RecordPass               respond() over consecutive reference places, per presentation
 //   Sad                      the SAD baseline over the whole test block (queries x references)
 // A synaptic event is one input spike reaching one excitatory neuron (the dense plastic
-// projection); a neuron-step is one neuron, inputs included, advanced by one time step. Times are
-// wall-clock times measured around the timed loop.
+// projection); a neuron-step is one neuron, inputs included, advanced by one time step. Each
+// benchmark reports the wall time of its timed loop and the process's CPU time over it (all
+// threads); rates and ns per event are given for both (*_cpu for CPU time).
 //
 // Options, after the Google Benchmark flags (each may also come from the environment variable):
 //   --protocol=FILE        NEUROSHARD_BENCH_PROTOCOL   default configs/nordland-sw.toml
@@ -33,6 +34,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -132,9 +134,18 @@ void load_test_experts(Setup& s) {
   }
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+// Wall time, and the process's CPU time summed over its threads (std::clock, the timer Brian2's
+// C++ standalone runs use without OpenMP), since construction. On a busy machine the two differ
+// by the time the threads waited for a core.
+class Stopwatch {
+ public:
+  double wall_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count(); }
+  double cpu_s() const { return static_cast<double>(std::clock() - cpu_) / CLOCKS_PER_SEC; }
+
+ private:
+  std::chrono::steady_clock::time_point wall_ = std::chrono::steady_clock::now();
+  std::clock_t cpu_ = std::clock();
+};
 
 std::uint64_t total_spikes(std::span<const std::uint32_t> counts) {
   return std::accumulate(counts.begin(), counts.end(), std::uint64_t{0});
@@ -149,6 +160,7 @@ double neuron_steps_per_presentation(const ExpertConfig& c) {
 // What a timed loop did, summed over its iterations.
 struct Work {
   double wall_s = 0;
+  double cpu_s = 0;
   double presentations = 0;  // expert presentations (an ensemble query is one per expert)
   double events = 0;         // synaptic events
   double exc_spikes = 0;
@@ -157,14 +169,19 @@ struct Work {
 void report(benchmark::State& state, const Work& w, const ExpertConfig& c) {
   const double iterations = static_cast<double>(state.iterations());
   state.counters["wall_ms"] = 1e3 * w.wall_s / iterations;
+  state.counters["cpu_ms"] = 1e3 * w.cpu_s / iterations;
   state.counters["presentations"] = w.presentations / iterations;
   state.counters["presentation_ms"] = 1e3 * w.wall_s / w.presentations;
+  state.counters["presentation_cpu_ms"] = 1e3 * w.cpu_s / w.presentations;
   state.counters["events_per_presentation"] = w.events / w.presentations;
   state.counters["input_spikes_per_presentation"] = w.events / w.presentations / static_cast<double>(c.excitatory);
   state.counters["exc_spikes_per_presentation"] = w.exc_spikes / w.presentations;
   state.counters["events_per_s"] = w.events / w.wall_s;
+  state.counters["events_per_s_cpu"] = w.events / w.cpu_s;
   state.counters["ns_per_event"] = w.events > 0 ? 1e9 * w.wall_s / w.events : 0.0;
+  state.counters["ns_per_event_cpu"] = w.events > 0 ? 1e9 * w.cpu_s / w.events : 0.0;
   state.counters["neuron_steps_per_s"] = neuron_steps_per_presentation(c) * w.presentations / w.wall_s;
+  state.counters["neuron_steps_per_s_cpu"] = neuron_steps_per_presentation(c) * w.presentations / w.cpu_s;
 }
 
 const PlaceImage& single_expert_image() { return setup->places.references[setup->options.place]; }
@@ -175,9 +192,10 @@ Work time_presentations(benchmark::State& state, ExpertNetwork& network, bool le
   for (std::size_t k = 0; k < setup->options.warmup; ++k) network.present(image, learning);
   Work w;
   const std::uint64_t events0 = network.synaptic_events();
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   for (auto _ : state) w.exc_spikes += static_cast<double>(total_spikes(network.present(image, learning)));
-  w.wall_s = seconds_since(start);
+  w.wall_s = clock.wall_s();
+  w.cpu_s = clock.cpu_s();
   w.presentations = static_cast<double>(state.iterations());
   w.events = static_cast<double>(network.synaptic_events() - events0);
   return w;
@@ -249,17 +267,18 @@ void BM_EnsembleQuery(benchmark::State& state) {
   const std::uint64_t events0 = events_so_far();
   std::size_t next = 1;
   double fusion_s = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   for (auto _ : state) {
     const PlaceImage& query = setup->places.queries[pc.test.first + next++ % pc.test.size()];
     present_to_all(query);
-    const auto fusion_start = std::chrono::steady_clock::now();
+    const Stopwatch fusion;
     FusedScores fused = fuse(answers, pc.test.first, pc.test.size(), 0);
-    fusion_s += seconds_since(fusion_start);
+    fusion_s += fusion.wall_s();
     benchmark::DoNotOptimize(fused.scores.data());
   }
   Work w;
-  w.wall_s = seconds_since(start);
+  w.wall_s = clock.wall_s();
+  w.cpu_s = clock.cpu_s();
   w.presentations = static_cast<double>(n * state.iterations());
   w.events = static_cast<double>(events_so_far() - events0);
   w.exc_spikes = static_cast<double>(std::accumulate(spikes.begin(), spikes.end(), std::uint64_t{0}));
@@ -280,13 +299,14 @@ void BM_RecordPass(benchmark::State& state) {
   const std::size_t places = std::min(setup->options.record_places, pc.test.size());
   const std::span<const PlaceImage> images = std::span(setup->places.references).subspan(pc.test.first, places);
   SpikeCounts counts;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   for (auto _ : state) {
     counts = respond(c, model, images, Pass::Record);
     benchmark::DoNotOptimize(counts.data());
   }
   Work w;
-  w.wall_s = seconds_since(start);
+  w.wall_s = clock.wall_s();
+  w.cpu_s = clock.cpu_s();
   // respond() does not expose its network: an identical pass (same keys, so the same spikes)
   // counts the synaptic events, untimed, and confirms it answered exactly as respond() did.
   ExpertNetwork replay(c, test_time_model(c, model), Pass::Record);
@@ -312,14 +332,15 @@ void BM_Sad(benchmark::State& state) {
   const auto first = static_cast<std::ptrdiff_t>(pc.test.first), last = static_cast<std::ptrdiff_t>(pc.test.last);
   const std::vector<PlaceImage> references(setup->places.references.begin() + first, setup->places.references.begin() + last);
   const std::vector<PlaceImage> queries(setup->places.queries.begin() + first, setup->places.queries.begin() + last);
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   for (auto _ : state) {
     const Eigen::MatrixXd scores = sad_scores(references, queries, setup->options.threads);
     benchmark::DoNotOptimize(scores.data());
   }
-  const double wall = seconds_since(start), iterations = static_cast<double>(state.iterations());
+  const double wall = clock.wall_s(), cpu = clock.cpu_s(), iterations = static_cast<double>(state.iterations());
   const double pairs = static_cast<double>(references.size() * queries.size());
   state.counters["wall_ms"] = 1e3 * wall / iterations;
+  state.counters["cpu_ms"] = 1e3 * cpu / iterations;
   state.counters["references"] = static_cast<double>(references.size());
   state.counters["queries"] = static_cast<double>(queries.size());
   state.counters["pairs_per_s"] = pairs * iterations / wall;
