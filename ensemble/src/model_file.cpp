@@ -7,6 +7,9 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
+#include <type_traits>
 
 #include "neuroshard/ensemble/atomic_file.hpp"
 
@@ -112,11 +115,22 @@ Container read_container(const std::filesystem::path& file, Kind kind) {
 
 template <class T>
 T field(const nlohmann::json& metadata, const char* name, const std::filesystem::path& file) {
+  // A negative or fractional number must not be converted into a size.
+  const bool fits = metadata.is_object() && metadata.contains(name) &&
+                    (!std::is_unsigned_v<T> || metadata.at(name).is_number_unsigned());
   try {
-    return metadata.at(name).get<T>();
+    if (fits) return metadata.at(name).get<T>();
   } catch (const nlohmann::json::exception&) {
-    throw ModelFileError(fmt::format("{}: metadata field '{}' is missing or of the wrong type", file.string(), name));
   }
+  throw ModelFileError(fmt::format("{}: metadata field '{}' is missing or of the wrong type", file.string(), name));
+}
+
+// The bytes of rows x columns elements of `element` bytes, or nothing when that overflows: sizes
+// read from a file are checked against its payload before anything is allocated.
+std::optional<std::size_t> byte_count(std::size_t rows, std::size_t columns, std::size_t element) {
+  constexpr std::size_t kMax = std::numeric_limits<std::size_t>::max() / 4;  // leaves room to add three of them
+  if (rows != 0 && columns > kMax / element / rows) return std::nullopt;
+  return rows * columns * element;
 }
 
 std::string hex(std::uint64_t value) { return fmt::format("{:016x}", value); }
@@ -160,10 +174,13 @@ ExpertModel load_expert(const std::filesystem::path& file, std::uint64_t config_
     throw ModelFileError(fmt::format("{} was trained with configuration hash {}, the configuration gives {}: "
                                      "it does not match this configuration (remove it to retrain)",
                                      file.string(), hex(model.config_hash), hex(config_hash)));
-  const std::size_t expected = 2 * n_in * n_e * sizeof(float) + n_e * (sizeof(float) + sizeof(std::int32_t));
-  if (c.payload.size() != expected)
+  const auto matrix = byte_count(n_in, n_e, sizeof(float));
+  const auto vectors = byte_count(n_e, 1, sizeof(float) + sizeof(std::int32_t));
+  const auto expected = matrix && vectors ? std::optional<std::size_t>(2 * *matrix + *vectors) : std::nullopt;
+  if (!expected || c.payload.size() != *expected)
     throw ModelFileError(fmt::format("{}: payload holds {} bytes, {} inputs x {} neurons need {}", file.string(),
-                                     c.payload.size(), n_in, n_e, expected));
+                                     c.payload.size(), n_in, n_e,
+                                     expected ? fmt::format("{}", *expected) : std::string("more than it holds")));
   model.weights.resize(static_cast<Eigen::Index>(n_in), static_cast<Eigen::Index>(n_e));
   model.delays_ms.resize(static_cast<Eigen::Index>(n_in), static_cast<Eigen::Index>(n_e));
   model.theta_mv.resize(n_e);
@@ -205,11 +222,13 @@ RecordedCounts load_counts(const std::filesystem::path& file, std::uint64_t inpu
     throw ModelFileError(fmt::format("{} was recorded from other images or another expert (inputs hash {}, expected "
                                      "{}); remove it to record again",
                                      file.string(), hex(counts.inputs_hash), hex(inputs_hash)));
-  const auto rows = field<Eigen::Index>(c.metadata, "images", file), cols = field<Eigen::Index>(c.metadata, "neurons", file);
-  if (c.payload.size() != static_cast<std::size_t>(rows * cols) * sizeof(std::uint16_t))
+  const auto rows = field<std::size_t>(c.metadata, "images", file), cols = field<std::size_t>(c.metadata, "neurons", file);
+  const auto bytes = byte_count(rows, cols, sizeof(std::uint16_t));
+  if (!bytes || c.payload.size() != *bytes)
     throw ModelFileError(fmt::format("{}: payload holds {} bytes, {} x {} counts need {}", file.string(),
-                                     c.payload.size(), rows, cols, rows * cols * 2));
-  counts.counts.resize(rows, cols);
+                                     c.payload.size(), rows, cols,
+                                     bytes ? fmt::format("{}", *bytes) : std::string("more than it holds")));
+  counts.counts.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   std::memcpy(counts.counts.data(), c.payload.data(), c.payload.size());
   return counts;
 }

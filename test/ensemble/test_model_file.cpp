@@ -15,6 +15,7 @@
 #include <random>
 #include <string>
 
+#include "../support/crc32.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 
 namespace neuroshard::ensemble {
@@ -22,16 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The CRC-32 of IEEE 802.3 (reflected polynomial 0xEDB88320), bit by bit: an independent check
-// of the checksum the files carry.
-std::uint32_t reference_crc32(std::string_view bytes) {
-  std::uint32_t crc = 0xFFFFFFFFu;
-  for (unsigned char byte : bytes) {
-    crc ^= byte;
-    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
+using neuroshard::testing::reference_crc32;
 
 template <class T>
 void append(std::string& out, T value) {
@@ -329,11 +321,29 @@ TEST_F(ModelFile, InconsistentMetadataIsRefused) {
   write(file, container(1, kModelFormatVersion, "{not json", payload));
   EXPECT_CONTAINS(expert_error(file), "unreadable metadata");
 
+  // Sizes whose product overflows, or negative ones, are refused before anything is allocated.
+  std::string huge = meta;
+  huge.replace(huge.find(R"("inputs":2)"), 10, R"("inputs":4611686018427387905)");
+  write(file, container(1, kModelFormatVersion, huge, payload));
+  EXPECT_CONTAINS(expert_error(file), "need more than it holds");
+  std::string negative = meta;
+  negative.replace(negative.find(R"("excitatory":1)"), 14, R"("excitatory":-1)");
+  write(file, container(1, kModelFormatVersion, negative, payload));
+  EXPECT_CONTAINS(expert_error(file), "metadata field 'excitatory' is missing or of the wrong type");
+
   const fs::path counts = folder_ / "crafted.nsc";
   write(counts, container(2, kModelFormatVersion,
                           R"({"block":0,"pass":"record","inputs_hash":"0000000000000001","images":2,"neurons":3})",
                           std::string(10, '\0')));
   EXPECT_CONTAINS(counts_error(counts), "payload holds 10 bytes, 2 x 3 counts need 12");
+  write(counts, container(2, kModelFormatVersion,
+                          R"({"block":0,"pass":"record","inputs_hash":"0000000000000001","images":-1,"neurons":-2})",
+                          std::string(4, '\0')));
+  EXPECT_CONTAINS(counts_error(counts), "metadata field 'images' is missing or of the wrong type");
+  write(counts, container(2, kModelFormatVersion,
+                          R"({"block":0,"pass":"record","inputs_hash":"0000000000000001","images":4294967296,"neurons":4294967296})",
+                          std::string(4, '\0')));
+  EXPECT_CONTAINS(counts_error(counts), "counts need more than it holds");
 }
 
 TEST_F(ModelFile, SavingRefusesAnInconsistentExpert) {
