@@ -79,11 +79,14 @@ struct CurrentCompartment {
     float* __restrict in = s.input.data();
     std::int32_t* __restrict left = s.refractory_left.data();
     std::int32_t* __restrict since = s.since_spike.data();
+    // Constants as values and a select instead of std::max's reference: the loop vectorises.
+    const float u_keep = c.u_keep, v_keep = c.v_keep, bias = c.bias, v_min = c.v_min;
     for (std::size_t i = 0; i < n; ++i) {
-      const float ui = u[i] * c.u_keep + in[i];
+      const float ui = u[i] * u_keep + in[i];
       in[i] = 0.f;
       u[i] = ui;
-      const float vi = std::max(v[i] * c.v_keep + ui + c.bias, c.v_min);
+      const float vn = v[i] * v_keep + ui + bias;
+      const float vi = vn > v_min ? vn : v_min;
       const bool held = left[i] > 0;
       v[i] = held ? v[i] : vi;
       left[i] = held ? left[i] - 1 : 0;

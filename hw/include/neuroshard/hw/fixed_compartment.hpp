@@ -95,16 +95,27 @@ struct FixedCompartment {
     std::int32_t* __restrict acc = s.accumulator.data();
     float* __restrict facc = s.float_input.data();
     std::uint8_t* __restrict active = s.active.data();
+    // Two passes of few types each, constants as values, selects instead of std::min/max
+    // references: both loops vectorise. The first gathers this step's input into acc.
+    const std::int32_t du = c.du, dv = c.dv, bias = c.bias, v_min = c.v_min;
+    const int unused_bits = 32 - c.accumulator_bits;
     for (std::size_t i = 0; i < n; ++i) {
-      const float f = std::clamp(facc[i], -1.0e9f, 1.0e9f);
-      const std::int32_t a = fixed::wrap(static_cast<std::int64_t>(acc[i]) + static_cast<std::int32_t>(f), c.accumulator_bits);
-      acc[i] = 0;
+      const float fi = facc[i];
+      const float f = fi > 1.0e9f ? 1.0e9f : fi < -1.0e9f ? -1.0e9f : fi;
+      const std::uint32_t sum = static_cast<std::uint32_t>(acc[i]) + static_cast<std::uint32_t>(static_cast<std::int32_t>(f));
+      const std::int32_t a = static_cast<std::int32_t>(sum << unused_bits) >> unused_bits;  // wrap to the accumulator width
+      acc[i] = a;
       facc[i] = 0.f;
-      active[i] = static_cast<std::uint8_t>((a | u[i] | v[i] | c.bias) != 0);
-      const std::int32_t ui = fixed::wrap(static_cast<std::int64_t>(fixed::decay(u[i], c.du)) + a, fixed::kStateBits);
+      active[i] = static_cast<std::uint8_t>((a | u[i] | v[i] | bias) != 0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t usum = static_cast<std::uint32_t>(fixed::decay(u[i], du)) + static_cast<std::uint32_t>(acc[i]);
+      const std::int32_t ui = static_cast<std::int32_t>(usum << 8) >> 8;  // wrap to 24 bits
+      acc[i] = 0;
       u[i] = ui;
-      const std::int64_t vn = static_cast<std::int64_t>(fixed::decay(v[i], c.dv)) + ui + c.bias;
-      const std::int32_t vi = std::max(fixed::saturate(vn, fixed::kStateBits), c.v_min);
+      const std::int32_t vn = fixed::decay(v[i], dv) + ui + bias;  // |vn| < 2^25: no overflow
+      const std::int32_t vs = vn > fixed::kStateMax ? fixed::kStateMax : vn < -fixed::kStateMax ? -fixed::kStateMax : vn;
+      const std::int32_t vi = vs > v_min ? vs : v_min;
       const bool held = left[i] > 0;
       v[i] = held ? v[i] : vi;
       left[i] = held ? left[i] - 1 : 0;
