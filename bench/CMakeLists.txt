@@ -20,3 +20,10 @@ if(TARGET neuroshard_ensemble)
     USES_TERMINAL
     COMMENT "Benchmarks and the Brian2 peer side by side -> ${CMAKE_BINARY_DIR}/bench-results.json")
 endif()
+
+# The bit-accurate hardware emulator against the float engine on the same expert.
+if(TARGET neuroshard_hw)
+  add_executable(hw_emulator_bench hw_emulator_bench.cpp)
+  target_link_libraries(hw_emulator_bench PRIVATE neuroshard::hw benchmark::benchmark opencv_imgcodecs opencv_imgproc)
+  target_compile_definitions(hw_emulator_bench PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")
+endif()
