@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <set>
 #include <tuple>
 
@@ -77,31 +78,27 @@ std::vector<CoreUsage> part_usage(const NetworkGraph& g, std::size_t pop, const 
     for (Index i : split.parts[k]) ids.insert(population.threshold_ids.empty() ? 0 : population.threshold_ids[i]);
     usage[k].threshold_configurations = std::int64_t(ids.size());
   }
-  std::vector<std::pair<std::int32_t, Index>> placed;  // (part, local index) of one source's targets
-  std::vector<Index> locals;
+  std::vector<std::vector<Index>> local(n);  // one source's targets on each part, as local indices
   for (const auto& group : g.groups) {
     if (group.target != pop) continue;
     std::vector<bool> reached(n, false);
     for (std::size_t s = 0; s + 1 < group.row_offsets.size(); ++s) {
-      placed.clear();
+      for (auto& l : local) l.clear();
       for (std::uint32_t k = group.row_offsets[s]; k < group.row_offsets[s + 1]; ++k) {
         const Index t = group.targets[k];
-        placed.emplace_back(split.part_of[t], split.local_of[t]);
+        local[std::size_t(split.part_of[t])].push_back(split.local_of[t]);
       }
-      std::sort(placed.begin(), placed.end());
-      for (std::size_t first = 0; first < placed.size();) {
-        const std::int32_t part = placed[first].first;
-        locals.clear();
-        std::size_t last = first;
-        for (; last < placed.size() && placed[last].first == part; ++last) locals.push_back(placed[last].second);
-        const AxonStorage storage = axon_storage(locals, group.format, enc);
-        CoreUsage& u = usage[std::size_t(part)];
+      for (std::size_t part = 0; part < n; ++part) {
+        auto& targets = local[part];
+        if (targets.empty()) continue;
+        if (!std::is_sorted(targets.begin(), targets.end())) std::sort(targets.begin(), targets.end());
+        const AxonStorage storage = axon_storage(targets, group.format, enc);
+        CoreUsage& u = usage[part];
         ++u.input_axons;
-        u.synapses += std::int64_t(locals.size());
+        u.synapses += std::int64_t(targets.size());
         u.synapse_bits += storage.bits;
         u.synapse_blocks += storage.blocks;
-        reached[std::size_t(part)] = true;
-        first = last;
+        reached[part] = true;
       }
     }
     for (std::size_t k = 0; k < n; ++k) usage[k].synapse_configurations += reached[k] ? 1 : 0;
@@ -113,16 +110,18 @@ std::vector<CoreUsage> part_usage(const NetworkGraph& g, std::size_t pop, const 
 std::vector<std::int64_t> output_axons(const NetworkGraph& g, std::size_t pop, const Split& own,
                                        const std::function<const Split&(std::size_t)>& split_of) {
   std::vector<std::int64_t> out(own.parts.size(), 0);
-  std::set<std::int32_t> destinations;
+  std::vector<std::size_t> last_source;  // per destination part: the last source counted there
   for (const auto& group : g.groups) {
     if (group.source != pop) continue;
     const Split& target = group.target == pop ? own : split_of(group.target);
-    for (std::size_t s = 0; s + 1 < group.row_offsets.size(); ++s) {
-      destinations.clear();
-      for (std::uint32_t k = group.row_offsets[s]; k < group.row_offsets[s + 1]; ++k)
-        destinations.insert(target.part_of[group.targets[k]]);
-      out[std::size_t(own.part_of[s])] += std::int64_t(destinations.size());
-    }
+    last_source.assign(target.parts.size(), SIZE_MAX);
+    for (std::size_t s = 0; s + 1 < group.row_offsets.size(); ++s)
+      for (std::uint32_t k = group.row_offsets[s]; k < group.row_offsets[s + 1]; ++k) {
+        const auto destination = std::size_t(target.part_of[group.targets[k]]);
+        if (last_source[destination] == s) continue;
+        last_source[destination] = s;
+        ++out[std::size_t(own.part_of[s])];
+      }
   }
   return out;
 }
@@ -189,13 +188,22 @@ PartitionPlan plan_partition(const NetworkGraph& g, const ResourceProfile& profi
     for (std::size_t p = 0; p < pops; ++p) {
       const auto& population = g.populations[p];
       if (population.external) continue;
-      for (;; ++n[p]) {
+      for (;;) {
         if (n[p] > population.size)
           fail_parameter("graph '{}': population '{}' does not fit even one neuron per core of profile '{}'", g.name,
                          population.name, profile.name);
         plan.splits[p] = make_split(population, n[p], by_threshold);
         plan.usage[p] = part_usage(g, p, plan.splits[p], profile.synapses);
         if (excesses(plan.usage[p], profile.core, check_thresholds).empty()) break;
+        // Cutting runs of synapses only adds headers and rounding, so no split holds fewer bits
+        // than one core does: fewer than total / limit cores cannot fit, skip them.
+        std::size_t next = n[p] + 1;
+        if (n[p] == 1) {
+          const auto total = std::size_t(plan.usage[p][0].synapse_bits);
+          const auto limit = std::size_t(profile.core.synapse_memory_bits);
+          next = std::max(next, (total + limit - 1) / limit);
+        }
+        n[p] = next;
       }
       for (const auto& u : plan.usage[p])
         if (u.synapse_configurations > profile.core.synapse_configurations)

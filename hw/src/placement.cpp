@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
-#include <set>
+#include <cstdint>
 
 namespace neuroshard::hw {
 
@@ -29,18 +29,21 @@ MeshRoute route(const CoreLocation& from, const CoreLocation& to) {
 std::vector<std::vector<std::int64_t>> core_traffic(std::span<const NetworkGraph> graphs, const Allocation& a) {
   const std::size_t n = a.cores.size();
   std::vector<std::vector<std::int64_t>> traffic(n, std::vector<std::int64_t>(n, 0));
-  std::set<std::int32_t> destinations;
+  std::vector<std::size_t> last_source(n, SIZE_MAX);  // per destination core: the last source counted
   for (std::size_t pi = 0; pi < graphs.size(); ++pi) {
     const auto& g = graphs[pi];
     const auto& core_of = a.partitions[pi].core_of;
     for (const auto& group : g.groups) {
       if (g.populations[group.source].external) continue;
+      std::fill(last_source.begin(), last_source.end(), SIZE_MAX);
       for (std::size_t s = 0; s + 1 < group.row_offsets.size(); ++s) {
-        destinations.clear();
-        for (std::uint32_t k = group.row_offsets[s]; k < group.row_offsets[s + 1]; ++k)
-          destinations.insert(core_of[group.target][group.targets[k]]);
         const auto from = std::size_t(core_of[group.source][s]);
-        for (std::int32_t to : destinations) ++traffic[from][std::size_t(to)];
+        for (std::uint32_t k = group.row_offsets[s]; k < group.row_offsets[s + 1]; ++k) {
+          const auto to = std::size_t(core_of[group.target][group.targets[k]]);
+          if (last_source[to] == s) continue;
+          last_source[to] = s;
+          ++traffic[from][to];
+        }
       }
     }
   }

@@ -4,6 +4,9 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "neuroshard/core/random.hpp"
 #include "neuroshard/hw/compile.hpp"
@@ -98,4 +101,84 @@ TEST(Compile, Loihi2KeepsTheTimerAndEveryTheta) {
   const auto& fixed = report.experts[0].forms.fixed;
   EXPECT_EQ(fixed.excitatory.holdoff_steps, 250);
   EXPECT_TRUE(fixed.report.populations[0].thresholds.representable);
+}
+
+namespace {
+
+// Grey 28 x 28 pixels of Nordland summer images first, first + 10, ...
+std::vector<std::vector<float>> nordland(std::size_t first, std::size_t count) {
+  std::vector<std::vector<float>> images;
+  for (std::size_t k = 0; k < count; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/nordland/summer/images-%05zu.png", first + 10 * k);
+    cv::Mat image = cv::imread(std::string(NEUROSHARD_SHARED_DATA) + name, cv::IMREAD_GRAYSCALE);
+    if (image.empty()) return {};
+    cv::resize(image, image, {28, 28}, 0, 0, cv::INTER_LINEAR);
+    images.emplace_back(image.begin<std::uint8_t>(), image.end<std::uint8_t>());
+  }
+  return images;
+}
+
+}  // namespace
+
+// One synthetic Nordland expert (as in test_expert_fidelity.cpp), 10 Nordland queries: the
+// energy and time per query reported in docs/hardware.md.
+TEST(Compile, NordlandExpertEnergyPerQuery) {
+  const auto pixels = nordland(5000, 25);
+  if (pixels.empty()) GTEST_SKIP() << "Nordland images not found under " << NEUROSHARD_SHARED_DATA;
+  std::vector<std::vector<float>> prototypes, rates;
+  double mean_rate = 0;
+  for (const auto& p : pixels) {
+    prototypes.emplace_back();
+    for (float v : p) prototypes.back().push_back(v / 255.f);
+  }
+  for (std::size_t k = 0; k < 10; ++k) {
+    rates.emplace_back();
+    for (float v : pixels[k]) {
+      rates.back().push_back(v / 4.f);
+      mean_rate += v / 4.0 / (784.0 * 10);
+    }
+  }
+  const ExpertNetwork expert = synthetic_expert(prototypes);
+  CompileOptions options;
+  options.mapping.mean_input_rate_hz = mean_rate;
+  HardwareReport report = compile(std::span<const ExpertNetwork>(&expert, 1), builtin_profile("loihi1"), options);
+  const CostReport& cost = measure_queries(report, rates);
+  std::printf("%s\n", cost.to_table().c_str());
+  EXPECT_EQ(cost.counts.steps, 10u * 2500u);
+  // Every compartment has work every step: a bias or a resting potential above reset.
+  EXPECT_EQ(cost.counts.neuron_updates_active, 800u * cost.counts.steps);
+  EXPECT_NEAR(cost.dynamic_j.neuron_updates_active, 800.0 * 25000 * 81e-12, 1e-12);
+  // The busiest core is the inhibitory one: 400 updates of 8.4 ns per step at least.
+  EXPECT_GE(cost.compute_time_s, 25000 * 400 * 8.4e-9 * (1 - 1e-9));
+  EXPECT_GE(cost.counts.synaptic_ops, cost.counts.input_spikes * 400);
+}
+
+// An ensemble of 108 experts (2700 places of 25): the placement reported in docs/hardware.md.
+TEST(Compile, EnsembleOf108ExpertsOnChips) {
+  const auto nets = experts(1);
+  const CurrentExpert current = map_to_current(nets[0], builtin_profile("loihi1"));
+  std::vector<NetworkGraph> graphs;
+  for (std::size_t e = 0; e < 108; ++e) {
+    graphs.push_back(expert_graph(current, 8));
+    graphs.back().name = "expert" + std::to_string(e);
+  }
+  const auto spanning = [](const Allocation& a) {
+    std::size_t n = 0;
+    for (const auto& p : a.partitions) n += p.chips.size() > 1 ? 1 : 0;
+    return n;
+  };
+  for (PlacementStrategy strategy : {PlacementStrategy::Greedy, PlacementStrategy::TrafficAware}) {
+    const Allocation one = allocate(graphs, builtin_profile("loihi1"), {.placement = strategy});
+    EXPECT_EQ(one.cores.size(), 864u);
+    EXPECT_EQ(one.chips, 7);
+    EXPECT_EQ(spanning(one), 0u);  // 16 experts of 8 cores fill a chip exactly
+  }
+  const Allocation greedy = allocate(graphs, builtin_profile("loihi2"), {.placement = PlacementStrategy::Greedy});
+  const Allocation aware = allocate(graphs, builtin_profile("loihi2"), {.placement = PlacementStrategy::TrafficAware});
+  EXPECT_EQ(greedy.cores.size(), 540u);
+  EXPECT_EQ(greedy.chips, 5);
+  EXPECT_EQ(aware.chips, 5);
+  EXPECT_EQ(spanning(greedy), 4u);  // 128 slots per chip, 5 cores per expert
+  EXPECT_EQ(spanning(aware), 0u);
 }
