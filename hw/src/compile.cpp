@@ -29,7 +29,9 @@ HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourcePro
     graphs.push_back(c.graph);
     report.experts.push_back(std::move(c));
   }
-  report.allocation = allocate(graphs, profile, options.allocation);
+  AllocationOptions allocation = options.allocation;
+  allocation.thresholds = options.quantiser.thresholds;  // one policy: split cores only if the quantiser asks
+  report.allocation = allocate(graphs, profile, allocation);
   for (std::size_t i = 0; i < report.experts.size(); ++i) {
     auto& c = report.experts[i];
     const auto& core_of = report.allocation.partitions[i].core_of[c.graph.population_index("exc")];

@@ -85,14 +85,14 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
         fail_parameter("profile '{}' has no programmable neurons: the timer cannot be a hold-off (use the refractory "
                        "or drop policy)", profile.name);
       pe.holdoff_steps = timer_steps;
-      r.timer = fmt::format("hold-off: a spike needs more than {} steps ({} ms) since the last one", timer_steps,
+      r.timer = fmt::format("hold-off: a spike needs more than {} steps ({:.4g} ms) since the last one", timer_steps,
                             timer_steps * dt);
       break;
     case TimerPolicy::Refractory: {
       const std::int32_t stretched = std::min<std::int64_t>(profile.neurons.max_refractory_steps,
                                                             std::max(pe.refractory_steps, timer_steps));
-      r.timer = fmt::format("approximated: refractory hold stretched from {} to {} steps ({} ms; the timer asks for a "
-                            "{} ms minimum interval)", pe.refractory_steps, stretched, stretched * dt, timer_steps * dt);
+      r.timer = fmt::format("approximated: refractory hold stretched from {} to {} steps ({:.4g} ms; the timer asks for a "
+                            "{:.4g} ms minimum interval)", pe.refractory_steps, stretched, stretched * dt, timer_steps * dt);
       pe.refractory_steps = stretched;
       break;
     }

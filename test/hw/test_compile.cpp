@@ -85,8 +85,7 @@ TEST(Compile, TwoExpertsOnLoihi1) {
 TEST(Compile, ThresholdSplitPolicyKeepsEveryTheta) {
   const auto nets = experts(1);
   CompileOptions o;
-  o.quantiser.thresholds = ThresholdPolicy::SplitCores;
-  o.allocation.thresholds = ThresholdPolicy::SplitCores;
+  o.quantiser.thresholds = ThresholdPolicy::SplitCores;  // the allocation follows
   const HardwareReport report = compile(nets, builtin_profile("loihi1"), o);
   const auto& exc = report.allocation.partitions[0].populations[1];
   EXPECT_EQ(exc.cores.size(), 50u);  // 400 distinct thresholds, 8 per core

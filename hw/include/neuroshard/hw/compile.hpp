@@ -24,8 +24,8 @@ namespace neuroshard::hw {
 
 struct CompileOptions {
   MappingOptions mapping{};
-  QuantiserOptions quantiser{};
-  AllocationOptions allocation{};
+  QuantiserOptions quantiser{};    // its threshold policy is also the allocation's
+  AllocationOptions allocation{};  // placement
 };
 
 struct CompiledExpert {
