@@ -118,6 +118,8 @@ json toml_to_json(const std::string& text, const std::string& origin) {
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw ConfigError(fmt::format("{}:{}:{}: {}", origin, where.line, where.column, e.description()));
+  } catch (const json::exception& e) {  // valid TOML holding something JSON cannot carry
+    throw ConfigError(fmt::format("{}: cannot be read as a configuration: {}", origin, e.what()));
   }
 }
 
@@ -217,7 +219,7 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
   } else if (format == "json") {
     try {
       document = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number too large for a double
       throw ConfigError(fmt::format("{}: not valid JSON: {}", origin, e.what()));
     }
   } else {

@@ -446,6 +446,8 @@ TEST(ProtocolConfig, JsonReadsTheSameAsToml) {
                   "field 'training.epochs' is 4.5, expected an integer");
   EXPECT_CONTAINS(error_of(edited(json, "\"seed\": 7,", "\"seed\": 7"), "json"), "cfg.json: not valid JSON");
   EXPECT_CONTAINS(error_of("[1, 2]", "json"), "cfg.json: '(top level)' must be a table");
+  // A number beyond the range of a double is refused as invalid JSON, not let through as another error.
+  EXPECT_CONTAINS(error_of(R"({"protocol": "p", "seed": 3333E33333})", "json"), "cfg.json: not valid JSON");
 }
 
 TEST(ProtocolConfig, UnknownFormatIsRefused) {
