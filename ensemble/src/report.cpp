@@ -10,6 +10,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/result_file.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -437,7 +438,7 @@ void write_report(const std::filesystem::path& folder, std::span<const MethodRes
   write_file_atomically(folder / "pr_curve.svg", pr_curve_svg(results));
   write_file_atomically(folder / "recall_at_n.png", recall_at_n_png(results));
   write_file_atomically(folder / "recall_at_n.svg", recall_at_n_svg(results));
-  write_file_atomically(folder / "results.json", results_to_json(results).dump(2) + '\n');
+  write_file_atomically(folder / "results.json", results_file_text(results));
 }
 
 void remove_report(const std::filesystem::path& folder) {

@@ -65,8 +65,8 @@ std::string recall_at_n_svg(std::span<const MethodResult> results);
 std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results);
 
 // Writes results.csv, pr_curve.png, pr_curve.svg, recall_at_n.png, recall_at_n.svg and, last,
-// results.json into `folder` (created when missing): a results.json is only ever beside the
-// complete set.
+// results.json (with its checksum, see result_file.hpp) into `folder` (created when missing): a
+// results.json is only ever beside the complete set.
 void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results);
 
 // Removes the files write_report writes, results.json first.
