@@ -18,6 +18,7 @@
 #include <string>
 
 #include "neuroshard/ensemble/model_file.hpp"
+#include "neuroshard/ensemble/result_file.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -66,10 +67,11 @@ std::string read(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// results.json without what differs from run to run (the wall-clock seconds).
+// results.json without what differs from run to run (the wall-clock seconds, and so the checksum).
 json result_numbers(const fs::path& out) {
   json document = json::parse(read(out / "results.json"));
   for (json& entry : document.at("results")) entry.erase("stage_seconds");
+  document.erase("checksum");  // covers the seconds too
   return document;
 }
 
@@ -146,6 +148,7 @@ TEST_F(Pipeline, WritesEveryFileAndParsableResults) {
 
   const json document = json::parse(read(out / "results.json"));
   EXPECT_EQ(document.at("format"), "neuroshard-results");
+  EXPECT_NO_THROW(check_results_file(out / "results.json"));
   const json& results = document.at("results");
   // sad, hyperactive kept, regularised, regularised + sequence L=2, single SNN.
   ASSERT_EQ(results.size(), 5u);

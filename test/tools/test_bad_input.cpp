@@ -74,17 +74,11 @@ std::vector<fs::path> files_ending(const fs::path& folder, const std::string& ex
 
 class BadInput : public ::testing::Test {
  protected:
-  // A trained output folder for the cases that spoil a model file.
   static void SetUpTestSuite() {
     suite_ = fs::temp_directory_path() / ("neuroshard-bad-input-" + std::to_string(::getpid()));
     fs::remove_all(suite_);
     make_data(suite_ / "data");
     write_text(suite_ / "good.toml", config_text(suite_ / "data"));
-    const Finished trained = run_program({"vpr", "run", "--config", (suite_ / "good.toml").string(), "--out",
-                                          (suite_ / "trained").string(), "--threads", "1", "--no-progress"},
-                                         suite_ / "logs");
-    ASSERT_EQ(trained.exit_code, 0) << trained.err;
-    ASSERT_TRUE(fs::exists(suite_ / "trained" / "results.json"));
   }
   static void TearDownTestSuite() { fs::remove_all(suite_); }
 
@@ -111,8 +105,19 @@ class BadInput : public ::testing::Test {
     write_text(folder_ / name, text);
     return folder_ / name;
   }
-  // A copy of the trained output folder (with its results from the good run).
-  void copy_trained_out() { fs::copy(suite_ / "trained", out_, fs::copy_options::recursive); }
+  // A copy of a finished output folder (with its results from the good run), for the cases that
+  // spoil a model file. The good run is made once per process, when first needed.
+  void copy_trained_out() {
+    static const bool trained = [] {
+      const Finished good = run_program({"vpr", "run", "--config", (suite_ / "good.toml").string(), "--out",
+                                         (suite_ / "trained").string(), "--threads", "1", "--no-progress"},
+                                        suite_ / "logs");
+      EXPECT_EQ(good.exit_code, 0) << good.err;
+      return good.exit_code == 0 && fs::exists(suite_ / "trained" / "results.json");
+    }();
+    ASSERT_TRUE(trained) << "the good run failed";
+    fs::copy(suite_ / "trained", out_, fs::copy_options::recursive);
+  }
 
   // Runs `neuroshard vpr <stage>` on `config` into out_.
   Finished run(const fs::path& config, const std::vector<std::string>& extra = {}, const std::string& stage = "run") {

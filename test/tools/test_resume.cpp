@@ -73,6 +73,7 @@ std::vector<fs::path> temporary_files(const fs::path& folder) {
 json result_numbers(const fs::path& out) {
   json document = json::parse(read_text(out / "results.json"));
   for (json& entry : document.at("results")) entry.erase("stage_seconds");
+  document.erase("checksum");  // covers the seconds too
   return document;
 }
 
