@@ -5,6 +5,14 @@ target_link_libraries(expert_presentation_bench PRIVATE neuroshard::models bench
                       opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(expert_presentation_bench PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")
 
+add_executable(expert_fingerprint expert_fingerprint.cpp)
+target_link_libraries(expert_fingerprint PRIVATE neuroshard::models opencv_imgcodecs opencv_imgproc)
+target_compile_definitions(expert_fingerprint PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")
+
+add_executable(expert_presentation_profile expert_presentation_profile.cpp)
+target_link_libraries(expert_presentation_profile PRIVATE neuroshard::models opencv_imgcodecs opencv_imgproc)
+target_compile_definitions(expert_presentation_profile PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")
+
 # End-to-end place-recognition benchmarks, and `bench-run`: every benchmark and the Brian2 peer
 # on the same network and image, in one invocation, summarised in bench-results.json.
 if(TARGET neuroshard_ensemble)

@@ -29,12 +29,12 @@ struct ReferenceExpert {
   MatrixProjection<models::TraceStdp>& plastic;
   SpikeCountMonitor& counts;
 
-  explicit ReferenceExpert(std::uint64_t seed = 1)
+  explicit ReferenceExpert(std::uint64_t seed = 1, const models::TraceStdp::Parameters& stdp = {})
       : partition({.dt_ms = 0.1, .seed = seed}),
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),
-        plastic(partition.connect(input, exc, "ge", dense_input(seed), models::TraceStdp{})),
+        plastic(partition.connect(input, exc, "ge", dense_input(seed), models::TraceStdp{stdp})),
         counts(partition.monitor_spike_counts(exc)) {
     partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
     partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
