@@ -10,6 +10,7 @@
 #include <string>
 
 #include "neuroshard/core/error.hpp"
+#include "hw_command.hpp"
 #include "interrupt.hpp"
 #include "vpr_command.hpp"
 
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   bool verbose = false;
   neuroshard::tools::add_vpr_command(app, verbose);
+  neuroshard::tools::add_hw_command(app, verbose);
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
   // Log lines go to stderr with the errors; stdout carries only the results.
   spdlog::set_default_logger(spdlog::stderr_color_mt("neuroshard"));

@@ -1,0 +1,60 @@
+#pragma once
+// Where the place-recognition ensemble meets the hardware layer, which know nothing of each
+// other: trained experts handed to hw/ as plain network descriptions, and the protocol's test
+// queries answered by the float model and by its fixed-point emulation on the same input
+// spikes, scored by the same fusion, hyperactive mask and theta_h as the float ensemble.
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "neuroshard/ensemble/expert.hpp"
+#include "neuroshard/ensemble/pipeline.hpp"
+#include "neuroshard/ensemble/report.hpp"
+#include "neuroshard/hw/compile.hpp"
+
+namespace neuroshard::tools {
+
+// A trained expert as it answers queries (under the configuration's test-time variant), in the
+// form hw/ takes.
+hw::ExpertNetwork hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model);
+
+// Every trained expert file (expert-*.nsx) of a folder, in block order, each checked against the
+// configuration's training hash. Throws DataError naming the folder when it holds none.
+std::vector<ensemble::ExpertModel> load_expert_folder(const std::filesystem::path& folder,
+                                                      const ensemble::ExpertConfig& config);
+
+struct ComparisonOptions {
+  // The first backend is the one every other is compared with.
+  std::vector<hw::Backend> backends{hw::Backend::FloatConductance, hw::Backend::FixedCurrent};
+  std::size_t energy_queries = 100;  // the first queries, run once more with operations counted
+  unsigned threads = 0;
+  std::filesystem::path counts_folder;  // per expert and backend answers, kept for resuming
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+struct BackendAnswers {
+  hw::Backend backend;
+  ensemble::MethodResult result;
+  double spikes_per_query = 0;     // excitatory spikes of the whole ensemble
+  double agreement = 1;            // queries whose prediction equals the first backend's
+};
+
+struct HardwareComparison {
+  std::string protocol;
+  std::size_t experts = 0, queries = 0;
+  hw::HardwareReport report;  // with the priced energy queries
+  std::vector<BackendAnswers> answers;
+
+  nlohmann::ordered_json to_json() const;
+  std::string to_table() const;
+  std::vector<ensemble::MethodResult> results() const;
+};
+
+// Runs every test query of the pipeline's protocol through every test expert in each backend.
+// The pipeline's train, record and calibrate stages must be done.
+HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::ResourceProfile& profile,
+                                    const hw::CompileOptions& compile_options, const ComparisonOptions& options);
+
+}  // namespace neuroshard::tools

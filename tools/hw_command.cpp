@@ -1,0 +1,186 @@
+#include "hw_command.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/pipeline.hpp"
+#include "neuroshard/ensemble/protocol_config.hpp"
+#include "neuroshard/ensemble/result_file.hpp"
+#include "neuroshard/hw/compile.hpp"
+#include "neuroshard/hw/resource_profile.hpp"
+#include "hardware_comparison.hpp"
+#include "interrupt.hpp"
+#include "progress_bar.hpp"
+
+#ifndef NEUROSHARD_DEFAULT_CONFIG
+#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
+#endif
+
+namespace neuroshard::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct HwOptions {
+  std::string config, out, data_root, experts, model;
+  std::string profile = "loihi1";
+  int weight_bits = 8;
+  hw::ThresholdPolicy thresholds = hw::ThresholdPolicy::Cluster;
+  hw::PlacementStrategy placement = hw::PlacementStrategy::Greedy;
+  int threads = -1;
+  std::size_t energy_queries = 100;
+  bool with_current = false;
+  bool no_progress = false;
+};
+
+// A built-in profile by name, or a profile file.
+hw::ResourceProfile resolve_profile(const std::string& name_or_file) {
+  if (fs::is_regular_file(name_or_file)) return hw::load_profile(name_or_file);
+  return hw::builtin_profile(name_or_file);
+}
+
+hw::CompileOptions compile_options(const HwOptions& options) {
+  hw::CompileOptions c;
+  c.quantiser.weight_bits = options.weight_bits;
+  c.quantiser.thresholds = options.thresholds;
+  c.allocation.thresholds = options.thresholds;
+  c.allocation.placement = options.placement;
+  return c;
+}
+
+ensemble::ProtocolConfig protocol_config(const HwOptions& options) {
+  const fs::path file = options.config.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(options.config);
+  std::optional<fs::path> data_root;
+  if (!options.data_root.empty()) data_root = options.data_root;
+  ensemble::ProtocolConfig config = ensemble::load_protocol_config(file, data_root);
+  if (options.threads >= 0) config.threads = static_cast<unsigned>(options.threads);
+  return config;
+}
+
+void write_hardware_report(const hw::HardwareReport& report, const fs::path& folder) {
+  fs::create_directories(folder);
+  ensemble::write_file_atomically(folder / "hardware_report.json", report.to_json().dump(2) + "\n");
+  ensemble::write_file_atomically(folder / "hardware_report.txt", report.to_table());
+}
+
+void run_compile(const HwOptions& options) {
+  const ensemble::ProtocolConfig config = protocol_config(options);
+  const hw::ResourceProfile profile = resolve_profile(options.profile);
+  const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / "hardware" : fs::path(options.out);
+  std::vector<hw::ExpertNetwork> networks;
+  for (const auto& expert : load_expert_folder(options.model, config.expert))
+    networks.push_back(hardware_expert(config.expert, expert));
+  spdlog::info("compiling {} experts from {} for {}", networks.size(), options.model, profile.name);
+  const hw::HardwareReport report = hw::compile(networks, profile, compile_options(options));
+  write_hardware_report(report, out);
+  std::cout << report.to_table();
+  std::cout << fmt::format("hardware report in {}\n", (out / "hardware_report.json").string());
+}
+
+void run_compare(const HwOptions& options) {
+  const ensemble::ProtocolConfig config = protocol_config(options);
+  const hw::ResourceProfile profile = resolve_profile(options.profile);
+  const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
+  auto bar = std::make_shared<ProgressBar>(!options.no_progress);
+  ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
+    throw_if_interrupted();
+    bar->update(s, done, total);
+  }, options.experts);
+  ComparisonOptions comparison_options;
+  comparison_options.backends = {hw::Backend::FloatConductance};
+  if (options.with_current) comparison_options.backends.push_back(hw::Backend::FloatCurrent);
+  comparison_options.backends.push_back(hw::Backend::FixedCurrent);
+  comparison_options.energy_queries = options.energy_queries;
+  comparison_options.threads = config.threads;
+  comparison_options.counts_folder = out / "counts";
+  comparison_options.progress = [bar](std::size_t done, std::size_t total) {
+    throw_if_interrupted();
+    bar->update("hardware queries", done, total);
+  };
+  const InterruptHandler interrupts;
+  std::optional<HardwareComparison> comparison;
+  try {
+    // The float ensemble's stages, where not done yet: the same experts, mask and theta_h serve both.
+    if (!fs::exists(out / "calibration.json")) {
+      pipeline.train();
+      pipeline.record();
+      pipeline.calibrate();
+    }
+    comparison = compare_backends(pipeline, profile, compile_options(options), comparison_options);
+  } catch (const Interrupted&) {
+    bar->finish();
+    throw Interrupted(fmt::format("interrupted; what was finished is kept in {}: run the same command again to resume",
+                                  out.string()));
+  }
+  bar->finish();
+  write_hardware_report(comparison->report, out / "hardware");
+  ensemble::write_file_atomically(out / "results_fixed.json", ensemble::results_file_text(comparison->results()));
+  ensemble::write_file_atomically(out / "hardware_comparison.json", comparison->to_json().dump(2) + "\n");
+  ensemble::write_file_atomically(out / "hardware_comparison.txt", comparison->to_table());
+  std::cout << comparison->to_table();
+  std::cout << fmt::format("theta_h = {} (chosen on the calibration block, float); results in {}\n",
+                           pipeline.theta_h(), (out / "results_fixed.json").string());
+}
+
+void add_hardware_options(CLI::App* command, HwOptions& options) {
+  command->add_option("--profile", options.profile, "Resource profile: a built-in name (loihi1, loihi2) or a profile file")
+      ->capture_default_str();
+  command->add_option("--weight-bits", options.weight_bits, "Bits per synaptic weight")->check(CLI::Range(1, 9))
+      ->capture_default_str();
+  const std::map<std::string, hw::ThresholdPolicy> thresholds{{"cluster", hw::ThresholdPolicy::Cluster},
+                                                              {"split-cores", hw::ThresholdPolicy::SplitCores}};
+  command->add_option("--thresholds", options.thresholds,
+                      "When a core cannot hold every neuron's threshold: cluster them, or split the population over more cores")
+      ->transform(CLI::CheckedTransformer(thresholds, CLI::ignore_case));
+  const std::map<std::string, hw::PlacementStrategy> placements{{"greedy", hw::PlacementStrategy::Greedy},
+                                                                {"traffic-aware", hw::PlacementStrategy::TrafficAware}};
+  command->add_option("--placement", options.placement, "Placement of cores on chips")
+      ->transform(CLI::CheckedTransformer(placements, CLI::ignore_case));
+  command->add_option("--config", options.config,
+                      "Protocol configuration (.toml or .json) the experts were trained with; default: the embedded data set")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace
+
+void add_hw_command(CLI::App& app, bool& verbose) {
+  auto* hw = app.add_subcommand("hw", "Hardware: compile experts to neuromorphic cores, compare float with fixed point");
+  hw->require_subcommand(1);
+  auto options = std::make_shared<HwOptions>();
+
+  auto* compile = hw->add_subcommand("compile", "Map, quantise and allocate trained experts; write the hardware report");
+  compile->add_option("--model", options->model, "Folder of trained experts (expert-NNNN.nsx)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  compile->add_option("--out", options->out, "Output folder (default: neuroshard-out/hardware)");
+  add_hardware_options(compile, *options);
+  compile->add_flag("--verbose,-v", verbose, "More log output");
+  compile->callback([options] { run_compile(*options); });
+
+  auto* compare = hw->add_subcommand(
+      "compare", "Answer the protocol's test queries with the float and the fixed-point experts; write results_fixed.json");
+  compare->add_option("--out", options->out, "Output folder of the protocol's run (default: neuroshard-out/<protocol>)");
+  compare->add_option("--data-root", options->data_root, "Folder the configuration's data paths are relative to")
+      ->check(CLI::ExistingDirectory);
+  compare->add_option("--experts", options->experts, "Folder of trained experts (default: OUT/experts)");
+  compare->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  compare->add_option("--energy-queries", options->energy_queries,
+                      "Queries run once more with every operation counted, for energy and time (0: none)")
+      ->capture_default_str();
+  compare->add_flag("--with-current", options->with_current,
+                    "Also the float current-based model: the mapping's effect apart from quantisation's");
+  compare->add_flag("--no-progress", options->no_progress, "No progress bar");
+  add_hardware_options(compare, *options);
+  compare->add_flag("--verbose,-v", verbose, "More log output");
+  compare->callback([options] { run_compare(*options); });
+}
+
+}  // namespace neuroshard::tools
