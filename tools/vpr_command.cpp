@@ -3,11 +3,15 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <thread>
 
+#include "neuroshard/ensemble/communicator.hpp"
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
@@ -33,21 +37,33 @@ struct VprOptions {
   bool no_progress = false;
 };
 
-void run_stage(const std::string& stage, const VprOptions& options) {
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
+
+void run_stage_on(const ensemble::Communicator& world, const std::string& stage, const VprOptions& options) {
   const fs::path config_file = options.config.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(options.config);
   std::optional<fs::path> data_root;
   if (!options.data_root.empty()) data_root = options.data_root;
   ensemble::ProtocolConfig config = ensemble::load_protocol_config(config_file, data_root);
   if (options.threads >= 0) config.threads = static_cast<unsigned>(options.threads);
+  // Ranks sharing a machine share its cores, unless told otherwise.
+  if (options.threads < 0 && config.threads == 0 && world.size() > 1)
+    config.threads = std::max(1u, std::thread::hardware_concurrency() / unsigned(ensemble::processes_on_this_node()));
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
   spdlog::info("protocol '{}' from {}, data under {}, output in {}", config.protocol, config_file.string(),
                config.data_root.string(), out.string());
-  auto bar = std::make_shared<ProgressBar>(!options.no_progress);
+  if (world.size() > 1)
+    spdlog::info("{} ranks, {} threads each ({})", world.size(), config.threads == 0 ? std::thread::hardware_concurrency() : config.threads,
+                 "the progress bar shows rank 0's experts");
+  auto bar = std::make_shared<ProgressBar>(!options.no_progress && world.is_root());
   // Progress is reported after every presentation: the place to stop when asked to.
   ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
     throw_if_interrupted();
     bar->update(s, done, total);
-  }, options.experts);
+  }, options.experts, world);
   const InterruptHandler interrupts;
   try {
     if (stage == "run") pipeline.run();
@@ -61,10 +77,31 @@ void run_stage(const std::string& stage, const VprOptions& options) {
                                   out.string()));
   }
   bar->finish();
-  if (stage == "run" || stage == "evaluate") {
+  if (world.is_root() && (stage == "run" || stage == "evaluate")) {
     std::cout << ensemble::comparison_table(pipeline.results());
     std::cout << fmt::format("theta_h = {} (chosen on the calibration block); results in {}\n", pipeline.theta_h(),
                              (out / "results.json").string());
+  }
+}
+
+// The stage on every process of the run. A failure on one rank ends them all: the others would
+// wait for it forever in the next collective operation.
+void run_stage(const std::string& stage, const VprOptions& options) {
+  const std::unique_ptr<ensemble::Communicator> world = ensemble::open_world();
+  if (world->size() > 1) {
+    // Rank 0 speaks for the run; the others only warn and fail, saying who they are.
+    if (!world->is_root()) spdlog::set_level(spdlog::level::warn);
+    spdlog::set_pattern(fmt::format("[%H:%M:%S] %^%l%$ rank {}: %v", world->rank()));
+  }
+  try {
+    run_stage_on(*world, stage, options);
+  } catch (const std::exception& e) {
+    if (world->size() == 1) throw;
+    const bool interrupted = dynamic_cast<const Interrupted*>(&e) != nullptr;
+    std::cerr << fmt::format("neuroshard: {}rank {} of {}: {}\n", interrupted ? "" : "error: ", world->rank(),
+                             world->size(), one_line(e.what()))
+              << std::flush;
+    world->abort(interrupted ? 130 : 1);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "neuroshard/core/error.hpp"
+#include "neuroshard/ensemble/ranked_places.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -33,11 +34,6 @@ void check_inputs(const Eigen::MatrixXd& scores, const GroundTruth& truth, const
   }
 }
 
-// Place p ranks before place c when its score is higher, or equal with a lower index.
-bool ranks_before(double score_p, std::size_t p, double score_c, std::size_t c) {
-  return score_p > score_c || (score_p == score_c && p < c);
-}
-
 struct QueryOutcome {
   std::size_t best = 0;
   double confidence = 0.0;
@@ -46,27 +42,22 @@ struct QueryOutcome {
   std::size_t rank_of_best_correct = std::numeric_limits<std::size_t>::max();  // 0 = first
 };
 
-// `row` holds the scores of one query for every place.
-QueryOutcome rank_query(std::span<const double> row, std::span<const std::size_t> correct_places) {
+// The prediction is the first-ranked place; the correct place ranked first among the correct
+// ones decides R@N, its rank being its position in the ranking (beyond the kept depth: not
+// counted by any reported R@N).
+QueryOutcome rank_query(std::span<const double> scores, std::span<const std::size_t> places, const GroundTruth& truth,
+                        std::size_t q) {
   QueryOutcome outcome;
-  for (std::size_t p = 1; p < row.size(); ++p) {
-    if (row[p] > row[outcome.best]) outcome.best = p;
-  }
-  outcome.confidence = row[outcome.best];
-  for (std::size_t p = 0; p < row.size() && !outcome.tie; ++p) {
-    outcome.tie = p != outcome.best && row[p] == outcome.confidence;
-  }
-  if (correct_places.empty()) return outcome;
-  // The correct place ranked first among the correct ones decides R@N; its rank is the number
-  // of places ranked before it.
-  std::size_t best_correct = correct_places.front();
-  for (const std::size_t c : correct_places) {
-    if (ranks_before(row[c], c, row[best_correct], best_correct)) best_correct = c;
-  }
-  std::size_t rank = 0;
-  for (std::size_t p = 0; p < row.size(); ++p) rank += ranks_before(row[p], p, row[best_correct], best_correct) ? 1 : 0;
-  outcome.rank_of_best_correct = rank;
-  outcome.correct = rank == 0;
+  outcome.best = places.front();
+  outcome.confidence = scores.front();
+  outcome.tie = scores.size() > 1 && scores[1] == scores[0];
+  if (truth.correct_places(q).empty()) return outcome;
+  for (std::size_t r = 0; r < places.size(); ++r)
+    if (truth.matches(q, places[r])) {
+      outcome.rank_of_best_correct = r;
+      break;
+    }
+  outcome.correct = outcome.rank_of_best_correct == 0;
   return outcome;
 }
 
@@ -110,24 +101,37 @@ double Evaluation::recall_at(int n) const {
 
 Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, const std::vector<bool>& silent) {
   check_inputs(scores, truth, silent);
+  return evaluate(rank_places(scores, 0, static_cast<std::size_t>(scores.cols())), truth, silent);
+}
+
+Evaluation evaluate(const RankedPlaces& ranked, const GroundTruth& truth, const std::vector<bool>& silent) {
+  if (ranked.queries == 0 || ranked.places == 0)
+    fail_parameter("evaluate: score matrix is {} x {}, expected at least one query and one place", ranked.queries,
+                   ranked.places);
+  if (truth.queries() != ranked.queries || truth.places() != ranked.places)
+    fail_parameter("evaluate: score matrix is {} x {} but ground truth is {} x {} (queries x places)", ranked.queries,
+                   ranked.places, truth.queries(), truth.places());
+  if (!silent.empty() && silent.size() != ranked.queries)
+    fail_parameter("evaluate: {} silent flags for {} queries", silent.size(), ranked.queries);
+  for (std::size_t q = 0; q < ranked.queries; ++q)
+    if (ranked.held[q] != std::min(kRankingDepth, ranked.places))
+      fail_parameter("evaluate: query {} ranks {} places, expected {}", q, ranked.held[q],
+                     std::min(kRankingDepth, ranked.places));
   Evaluation result;
-  result.queries = static_cast<std::size_t>(scores.rows());
-  result.places = static_cast<std::size_t>(scores.cols());
+  result.queries = ranked.queries;
+  result.places = ranked.places;
   result.predictions.assign(result.queries, kNoPrediction);
   result.correct.assign(result.queries, false);
 
   std::vector<double> confidence(result.queries, -std::numeric_limits<double>::infinity());
   std::vector<std::size_t> hits_at_rank(kMaxRecallN, 0);  // hits_at_rank[r]: best correct place ranked r
   std::size_t correct_count = 0;
-  // The scores of one query at a time, contiguous (the matrix is column-major).
-  std::vector<double> row(result.places);
   for (std::size_t q = 0; q < result.queries; ++q) {
     if (!silent.empty() && silent[q]) {
       ++result.silent;
       continue;
     }
-    Eigen::Map<Eigen::RowVectorXd>(row.data(), scores.cols()) = scores.row(static_cast<Eigen::Index>(q));
-    const QueryOutcome outcome = rank_query(row, truth.correct_places(q));
+    const QueryOutcome outcome = rank_query(ranked.scores_of(q), ranked.places_of(q), truth, q);
     result.predictions[q] = static_cast<std::ptrdiff_t>(outcome.best);
     result.correct[q] = outcome.correct;
     confidence[q] = outcome.confidence;
@@ -150,15 +154,28 @@ Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, con
 Eigen::MatrixXd sequence_scores(const Eigen::MatrixXd& scores, int length) {
   if (length < 1) fail_parameter("sequence_scores: sequence length L = {}, expected >= 1", length);
   if (scores.size() == 0) fail_parameter("sequence_scores: score matrix is empty");
-  const Eigen::Index queries = scores.rows();
-  const Eigen::Index places = scores.cols();
   const double top = *std::max_element(scores.data(), scores.data() + scores.size());
-  Eigen::MatrixXd result(queries, places);
-  for (Eigen::Index p = 0; p < places; ++p) {
+  const auto places = static_cast<std::size_t>(scores.cols());
+  return sequence_scores_of_block(scores, places, 0, places, top, length);
+}
+
+Eigen::MatrixXd sequence_scores_of_block(const Eigen::MatrixXd& columns, std::size_t own, std::size_t first_place,
+                                         std::size_t places, double top, int length) {
+  if (length < 1) fail_parameter("sequence_scores: sequence length L = {}, expected >= 1", length);
+  if (first_place + own > places)
+    fail_parameter("sequence_scores: columns {}..{} lie outside the {} places", first_place, first_place + own, places);
+  const std::size_t reach = std::min(own + static_cast<std::size_t>(length) - 1, places - first_place);
+  if (static_cast<std::size_t>(columns.cols()) < reach)
+    fail_parameter("sequence_scores: a block of {} places needs {} columns for L = {}, got {}", own, reach, length,
+                   columns.cols());
+  const Eigen::Index queries = columns.rows();
+  Eigen::MatrixXd result(queries, static_cast<Eigen::Index>(own));
+  for (Eigen::Index p = 0; p < static_cast<Eigen::Index>(own); ++p) {
+    const auto remaining = static_cast<Eigen::Index>(places - first_place) - p;  // places from p to the end
     for (Eigen::Index q = 0; q < queries; ++q) {
-      const Eigen::Index pairs = std::min<Eigen::Index>({length, queries - q, places - p});
+      const Eigen::Index pairs = std::min<Eigen::Index>({length, queries - q, remaining});
       double difference = 0.0;
-      for (Eigen::Index k = 0; k < pairs; ++k) difference += top - scores(q + k, p + k);
+      for (Eigen::Index k = 0; k < pairs; ++k) difference += top - columns(q + k, p + k);
       result(q, p) = -difference / static_cast<double>(pairs);
     }
   }

@@ -8,9 +8,12 @@
 #include <fstream>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "neuroshard/core/simulator.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/distributed_scores.hpp"
+#include "neuroshard/ensemble/expert_placement.hpp"
 #include "neuroshard/ensemble/fusion.hpp"
 #include "neuroshard/ensemble/ground_truth.hpp"
 #include "neuroshard/ensemble/metrics.hpp"
@@ -33,6 +36,12 @@ struct VprPipeline::Data {
   std::vector<std::vector<PlaceImage>> references;  // per reference traverse, every place
   std::vector<PlaceImage> queries;
   std::optional<GroundTruth> truth_file;  // over every place of the data, when the protocol gives a file
+};
+
+// The places of this rank's experts of one block set: contiguous, counted from the set's first
+// place (the rank's columns of the set's score matrices).
+struct VprPipeline::OwnPlaces {
+  std::size_t first = 0, count = 0;
 };
 
 namespace {
@@ -144,18 +153,64 @@ void discard_results(const fs::path& out) {
   if (error) throw Error(fmt::format("cannot remove '{}': {}", (out / "diagnostics.json").string(), error.message()));
 }
 
+// Scores of this rank's experts for its own places of a set of `set_places` places; a rank
+// without experts of the set has no column and hears nothing.
+struct OwnScores {
+  ScoreBlock block;
+  std::vector<bool> silent;
+};
+OwnScores fuse_own(std::span<const ExpertAnswers> answers, std::size_t set_first, std::size_t set_places,
+                   std::size_t own_first, std::size_t own_count, std::size_t queries, std::uint32_t theta_h, FusionRule rule) {
+  if (answers.empty())
+    return {{Eigen::MatrixXd(static_cast<Eigen::Index>(queries), 0), own_first, set_places}, std::vector<bool>(queries, true)};
+  FusedScores fused = fuse(answers, set_first + own_first, own_count, theta_h, rule, set_places);
+  return {{std::move(fused.scores), own_first, set_places}, std::move(fused.silent)};
+}
+
+// Every rank's JSON array on rank 0, joined in rank order (empty elsewhere).
+json gather_arrays(const Communicator& comm, const json& own) {
+  json all = json::array();
+  for (const std::string& part : comm.gather(own.dump()))
+    for (json& item : json::parse(part)) all.push_back(std::move(item));
+  return all;
+}
+
 }  // namespace
 
-VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress, fs::path experts)
+VprPipeline::VprPipeline(ProtocolConfig config, fs::path out, StageProgress progress, fs::path experts,
+                         const Communicator& comm)
     : config_(std::move(config)),
       out_(std::move(out)),
       experts_(experts.empty() ? out_ / "experts" : std::move(experts)),
-      progress_(std::move(progress)) {
+      progress_(std::move(progress)),
+      comm_(comm) {
   std::size_t index = 0;
-  for (const PlaceBlock& b : place_blocks(config_.calibration.first, config_.calibration.last, config_.block_size))
-    blocks_.push_back({index++, {b.first, b.last}, true});
-  for (const PlaceBlock& b : place_blocks(config_.test.first, config_.test.last, config_.block_size))
-    blocks_.push_back({index++, {b.first, b.last}, false});
+  for (const bool calibration : {true, false}) {
+    const PlaceRange& set = calibration ? config_.calibration : config_.test;
+    const std::vector<PlaceBlock> blocks = place_blocks(set.first, set.last, config_.block_size);
+    // Expected work in presentations: training, then the record and query passes over the set.
+    std::vector<double> work;
+    for (const PlaceBlock& b : blocks)
+      work.push_back(double(config_.expert.epochs) * double(config_.references.size()) * double(b.last - b.first) +
+                     2.0 * double(set.size()));
+    const std::vector<int> ranks = place_experts(work, comm_.size());
+    for (std::size_t i = 0; i < blocks.size(); ++i)
+      blocks_.push_back({index++, {blocks[i].first, blocks[i].last}, calibration, ranks[i]});
+  }
+}
+
+std::vector<const VprPipeline::Block*> VprPipeline::blocks_of(bool calibration, bool own_only) const {
+  std::vector<const Block*> chosen;
+  for (const Block& b : blocks_)
+    if (b.calibration == calibration && (!own_only || b.rank == comm_.rank())) chosen.push_back(&b);
+  return chosen;
+}
+
+VprPipeline::OwnPlaces VprPipeline::own_places(bool calibration) const {
+  const std::vector<const Block*> own = blocks_of(calibration, true);
+  const PlaceRange& set = calibration ? config_.calibration : config_.test;
+  if (own.empty()) return {};
+  return {own.front()->places.first - set.first, own.back()->places.last - own.front()->places.first};
 }
 
 VprPipeline::~VprPipeline() = default;
@@ -187,7 +242,7 @@ void VprPipeline::load_data() {
     data->references.push_back(load_images(traverses[r], {}, config_.threads));
   data->queries = load_images(traverses.back(), {}, config_.threads);
   data_ = std::move(data);
-  spdlog::info("loaded {} places x {} traverses from {} in {:.1f} s", needed, traverses.size(),
+  if (comm_.is_root()) spdlog::info("loaded {} places x {} traverses from {} in {:.1f} s", needed, traverses.size(),
                config_.data_root.string(), seconds_since(start));
 }
 
@@ -206,6 +261,8 @@ std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
 }
 
 void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
+  seconds = comm_.max(seconds);
+  if (!comm_.is_root()) return;
   json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "stage timing") : json::object();
   stages[stage] = seconds;
   fs::create_directories(out_);
@@ -217,18 +274,29 @@ void VprPipeline::train() {
   const auto start = Clock::now();
   const std::uint64_t hash = config_.expert.training_hash();
   std::vector<const Block*> pending;
-  for (const Block& b : blocks_) {
-    if (fs::exists(expert_file(b)))  // a finished expert of this configuration: keep it
-      check_expert_fits(load_expert(expert_file(b), hash), expert_file(b), b.index, b.places, config_.seed);
+  std::vector<const Block*> own = blocks_of(true, true);
+  for (const Block* b : blocks_of(false, true)) own.push_back(b);
+  for (const Block* b : own) {
+    if (fs::exists(expert_file(*b)))  // a finished expert of this configuration: keep it
+      check_expert_fits(load_expert(expert_file(*b), hash), expert_file(*b), b->index, b->places, config_.seed);
     else
-      pending.push_back(&b);
+      pending.push_back(b);
   }
   fs::create_directories(experts_);
   std::size_t total = 0;
   for (const Block* b : pending)
     total += static_cast<std::size_t>(config_.expert.epochs) * config_.references.size() * b->places.size();
-  spdlog::info("train: {} experts, {} already trained, {} presentations to go", blocks_.size(),
-               blocks_.size() - pending.size(), total);
+  // The whole run's figures, summed over the ranks.
+  std::size_t all_trained = 0, all_total = 0;
+  for (const std::string& part : comm_.gather(fmt::format("{} {}", own.size() - pending.size(), total))) {
+    std::size_t trained = 0, presentations = 0;
+    std::istringstream(part) >> trained >> presentations;
+    all_trained += trained;
+    all_total += presentations;
+  }
+  if (comm_.is_root())
+    spdlog::info("train: {} experts, {} already trained, {} presentations to go{}", blocks_.size(), all_trained, all_total,
+                 comm_.size() > 1 ? fmt::format(" over {} ranks", comm_.size()) : "");
   ProgressCounter counter(progress_, "train", total);
   parallel_for(pending.size(), config_.threads, [&](std::size_t i) {
     const Block& b = *pending[i];
@@ -239,31 +307,29 @@ void VprPipeline::train() {
                                      initial_expert(config_.expert, config_.seed, b.index, b.places.first, b.places.size()),
                                      references, [&](std::size_t, std::size_t) { counter.add(); });
     save_expert(expert_file(b), model);
-    spdlog::debug("expert {} (places {}..{}) trained and saved", b.index, b.places.first, b.places.last - 1);
+    spdlog::debug("expert {} (places {}..{}) trained and saved by rank {}", b.index, b.places.first, b.places.last - 1,
+                  comm_.rank());
   });
   record_stage_time("train", seconds_since(start));
 }
 
-std::vector<ExpertModel> VprPipeline::load_experts(bool calibration) const {
+std::vector<ExpertModel> VprPipeline::load_experts(bool calibration, bool own_only) const {
   std::vector<ExpertModel> experts;
-  for (const Block& b : blocks_)
-    if (b.calibration == calibration) {
-      if (!fs::exists(expert_file(b)))
-        throw DataError(fmt::format("expert {} is missing ({}); run the train stage first", b.index,
-                                    expert_file(b).string()));
-      experts.push_back(load_expert(expert_file(b), config_.expert.training_hash()));
-      check_expert_fits(experts.back(), expert_file(b), b.index, b.places, config_.seed);
-    }
+  for (const Block* b : blocks_of(calibration, own_only)) {
+    if (!fs::exists(expert_file(*b)))
+      throw DataError(fmt::format("expert {} is missing ({}); run the train stage first", b->index,
+                                  expert_file(*b).string()));
+    experts.push_back(load_expert(expert_file(*b), config_.expert.training_hash()));
+    check_expert_fits(experts.back(), expert_file(*b), b->index, b->places, config_.seed);
+  }
   return experts;
 }
 
-std::vector<SpikeCounts> VprPipeline::responses(bool calibration, Pass pass, const std::string& stage) {
+std::vector<SpikeCounts> VprPipeline::responses(bool calibration, Pass pass, const std::string& stage, bool own_only) {
   load_data();
   const char* name = pass == Pass::Record ? "record" : "query";
-  std::vector<const Block*> chosen;
-  for (const Block& b : blocks_)
-    if (b.calibration == calibration) chosen.push_back(&b);
-  const std::vector<ExpertModel> experts = load_experts(calibration);
+  const std::vector<const Block*> chosen = blocks_of(calibration, own_only);
+  const std::vector<ExpertModel> experts = load_experts(calibration, own_only);
   std::vector<SpikeCounts> counts(chosen.size());
   std::vector<std::size_t> pending;
   fs::create_directories(out_ / "counts");
@@ -293,7 +359,7 @@ void VprPipeline::record() {
 }
 
 void VprPipeline::calibrate() {
-  discard_results(out_);
+  if (comm_.is_root()) discard_results(out_);
   const auto start = Clock::now();
   const auto experts = load_experts(true);
   const auto record = responses(true, Pass::Record, "record");
@@ -302,45 +368,60 @@ void VprPipeline::calibrate() {
   std::vector<ExpertAnswers> answers;
   for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
   for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
-  const GroundTruth truth = block_truth(data_->truth_file, config_.calibration, config_.tolerance);
+  const std::size_t n = config_.calibration.size();
+  const OwnPlaces own = own_places(true);
+  // Every theta_h scored on every rank's places; the choice is made on rank 0 and sent to all.
+  std::optional<GroundTruth> truth;
+  if (comm_.is_root()) truth = block_truth(data_->truth_file, config_.calibration, config_.tolerance);
+  std::vector<bool> silent;
   json curve = json::array();
   double best = -1.0;
-  for (std::uint32_t theta : config_.theta_h_grid) {
-    const FusedScores fused =
-        fuse(answers, config_.calibration.first, config_.calibration.size(), theta, config_.fusion, config_.calibration.size());
-    const double p = ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r;
+  for (std::size_t t = 0; t < config_.theta_h_grid.size(); ++t) {
+    const std::uint32_t theta = config_.theta_h_grid[t];
+    const OwnScores fused = fuse_own(answers, config_.calibration.first, n, own.first, own.count, n, theta, config_.fusion);
+    if (t == 0) silent = gather_silent(comm_, fused.silent);  // the same for every theta_h
+    const RankedPlaces ranked = gather_ranking(comm_, fused.block);
+    if (!comm_.is_root()) continue;
+    const double p = ensemble::evaluate(ranked, *truth, silent).p_at_100r;
     curve.push_back({{"theta_h", theta}, {"p_at_100r", p}});
     if (p > best) {
       best = p;
       theta_h_ = theta;
     }
   }
+  theta_h_ = static_cast<std::uint32_t>(std::stoul(comm_.broadcast(std::to_string(theta_h_))));
   json per_expert = json::array();
   for (std::size_t i = 0; i < experts.size(); ++i) {
-    std::size_t silent = 0;
-    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.calibration.first, 0, silent);
+    std::size_t silent_own = 0;
+    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.calibration.first, 0, silent_own);
     per_expert.push_back({{"expert", experts[i].block},
                           {"first_place", experts[i].first_place},
                           {"own_places_r1_kept", double(kept) / double(experts[i].places)},
-                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(config_.calibration.size())},
-                          {"mean_spikes_per_record_image", record[i].cast<double>().sum() / double(config_.calibration.size())}});
+                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(n)},
+                          {"mean_spikes_per_record_image", record[i].cast<double>().sum() / double(n)}});
   }
-  const json result = {{"theta_h", theta_h_}, {"fusion", to_string(config_.fusion)}, {"experts", per_expert},
-                       {"p_at_100r", best},
-                       {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid, "
-                                                 "first of equals",
-                                                 config_.calibration.first, config_.calibration.last - 1, experts.size())},
-                       {"curve", curve}};
-  write_file_atomically(out_ / "calibration.json", result.dump(2));
-  spdlog::info("calibrate: theta_h = {} (P@100R {:.3f} on the calibration block)", theta_h_, best);
+  per_expert = gather_arrays(comm_, per_expert);
+  if (comm_.is_root()) {
+    const json result = {{"theta_h", theta_h_}, {"fusion", to_string(config_.fusion)}, {"experts", per_expert},
+                         {"p_at_100r", best},
+                         {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid, "
+                                                   "first of equals",
+                                                   config_.calibration.first, config_.calibration.last - 1,
+                                                   blocks_of(true, false).size())},
+                         {"curve", curve}};
+    write_file_atomically(out_ / "calibration.json", result.dump(2));
+    spdlog::info("calibrate: theta_h = {} (P@100R {:.3f} on the calibration block)", theta_h_, best);
+  }
   record_stage_time("calibrate", seconds_since(start));
 }
 
 void VprPipeline::evaluate() {
-  discard_results(out_);
+  if (comm_.is_root()) discard_results(out_);
   const auto start = Clock::now();
-  const json calibration = read_json(out_ / "calibration.json", "evaluate");
-  theta_h_ = calibration.at("theta_h").get<std::uint32_t>();
+  // calibration.json is read by rank 0, which sends theta_h to the others.
+  const json calibration = comm_.is_root() ? read_json(out_ / "calibration.json", "evaluate") : json::object();
+  theta_h_ = static_cast<std::uint32_t>(std::stoul(
+      comm_.broadcast(comm_.is_root() ? std::to_string(calibration.at("theta_h").get<std::uint32_t>()) : "")));
   const auto experts = load_experts(false);
   // The record pass only matters when neurons are masked or weighted by their activity: with
   // theta_h = 0 and mean-count fusion it is skipped (and so is the theta_h curve below).
@@ -348,81 +429,53 @@ void VprPipeline::evaluate() {
   const auto record = record_needed ? responses(false, Pass::Record, "record") : std::vector<SpikeCounts>{};
   const auto queries = responses(false, Pass::Query, "test queries");
   const std::size_t n = config_.test.size();
+  const OwnPlaces own = own_places(false);
   std::vector<std::vector<std::uint32_t>> activity;
   std::vector<ExpertAnswers> answers;
   for (std::size_t i = 0; i < experts.size(); ++i)
     activity.push_back(record_needed ? place_activity(record[i]) : std::vector<std::uint32_t>(config_.expert.excitatory, 0));
   for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
+  auto fuse_at = [&](std::uint32_t theta) {
+    return fuse_own(answers, config_.test.first, n, own.first, own.count, n, theta, config_.fusion);
+  };
 
+  // Each method's scores stay on the ranks in column blocks; rank 0 receives their rankings.
   struct Scored {
     std::string method;
-    Eigen::MatrixXd scores;
+    RankedPlaces ranked;
     std::vector<bool> silent;
     std::vector<TunedParameter> tuned;
   };
   std::vector<Scored> methods;
-  const TunedParameter theta_param{"theta_h", theta_h_, calibration.at("chosen_on").get<std::string>()};
-  {
-    FusedScores kept = fuse(answers, config_.test.first, n, 0, config_.fusion, n);
-    const std::string tag = variant_tag(config_);
-    methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", std::move(kept.scores), std::move(kept.silent),
-                       {{"theta_h", 0, "disabled"}}});
-    FusedScores reg = fuse(answers, config_.test.first, n, theta_h_, config_.fusion, n);
-    for (int length : config_.sequence_lengths)
-      methods.push_back({fmt::format("ensemble-snn (regularised{}) + sequence L={}", tag, length), sequence_scores(reg.scores, length),
-                         sequence_silent(reg.silent, length), {theta_param, {"sequence_length", length, "reported"}}});
-    methods.insert(methods.begin() + 1, Scored{"ensemble-snn (regularised" + tag + ")", std::move(reg.scores), std::move(reg.silent), {theta_param}});
-  }
+  const TunedParameter theta_param{"theta_h", theta_h_,
+                                   comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string()};
   if (config_.sad) {
-    const std::vector<PlaceImage> refs(data_->references.front().begin() + static_cast<std::ptrdiff_t>(config_.test.first),
-                                       data_->references.front().begin() + static_cast<std::ptrdiff_t>(config_.test.last));
+    const auto& references = data_->references.front();
+    const auto own_first = static_cast<std::ptrdiff_t>(config_.test.first + own.first);
+    const std::vector<PlaceImage> refs(references.begin() + own_first,
+                                       references.begin() + own_first + static_cast<std::ptrdiff_t>(own.count));
     const std::vector<PlaceImage> qs(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
                                      data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
-    methods.insert(methods.begin(), Scored{"sad", sad_scores(refs, qs, config_.threads), {}, {}});
+    const ScoreBlock sad{sad_scores(refs, qs, config_.threads), own.first, n};
+    methods.push_back({"sad", gather_ranking(comm_, sad), {}, {}});
   }
-  if (config_.single_snn) {
-    // The earlier single network: one excitatory neuron per place, trained on every test place.
-    ExpertConfig single = config_.expert;
-    single.excitatory = n;
-    const fs::path file = experts_ / "single-snn.nsx";
-    const Block whole{1'000'000, config_.test, false};
-    ExpertModel model;
-    if (fs::exists(file)) {
-      model = load_expert(file, single.training_hash());
-      check_expert_fits(model, file, whole.index, config_.test, config_.seed);
-    } else {
-      PlaceImages references;
-      for (const auto& traverse : data_->references) references.emplace_back(traverse.data() + config_.test.first, n);
-      ProgressCounter counter(progress_, "single SNN", static_cast<std::size_t>(single.epochs) * references.size() * n);
-      model = train_expert(single, initial_expert(single, config_.seed, whole.index, config_.test.first, n), references,
-                           [&](std::size_t, std::size_t) { counter.add(); });
-      save_expert(file, model);
+  std::vector<bool> silent;  // on rank 0: the queries no expert answered (whatever theta_h)
+  {
+    const std::string tag = variant_tag(config_);
+    const OwnScores kept = fuse_at(0);
+    silent = gather_silent(comm_, kept.silent);
+    methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", gather_ranking(comm_, kept.block), silent,
+                       {{"theta_h", 0, "disabled"}}});
+    const OwnScores reg = fuse_at(theta_h_);
+    methods.push_back({"ensemble-snn (regularised" + tag + ")", gather_ranking(comm_, reg.block), silent, {theta_param}});
+    const std::vector<ScoreBlock> sequences = sequence_blocks(comm_, reg.block, config_.sequence_lengths);
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      const int length = config_.sequence_lengths[i];
+      methods.push_back({fmt::format("ensemble-snn (regularised{}) + sequence L={}", tag, length),
+                         gather_ranking(comm_, sequences[i]),
+                         comm_.is_root() ? sequence_silent(silent, length) : std::vector<bool>{},
+                         {theta_param, {"sequence_length", length, "reported"}}});
     }
-    const SpikeCounts answers_single =
-        respond(single, model, std::span(data_->queries).subspan(config_.test.first, n), Pass::Query);
-    const std::vector<std::uint32_t> no_activity(n, 0);
-    const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
-    FusedScores fused = fuse(one, config_.test.first, n, 0);
-    methods.push_back({"single-snn (one neuron per place)", std::move(fused.scores), std::move(fused.silent), {}});
-  }
-
-  json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "evaluate") : json::object();
-  stages["evaluate"] = seconds_since(start);
-  std::vector<StageTime> stage_seconds;
-  for (const char* stage : {"train", "record", "calibrate", "evaluate"})
-    if (stages.contains(stage)) stage_seconds.push_back({stage, stages[stage].get<double>()});
-
-  std::vector<std::pair<std::size_t, std::string>> truths{{config_.tolerance, ""}};
-  if (config_.also_tolerance && *config_.also_tolerance != config_.tolerance)
-    truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance)});
-  results_.clear();
-  for (const auto& [tolerance, suffix] : truths) {
-    const GroundTruth truth = block_truth(data_->truth_file, config_.test, tolerance);
-    const std::string described = config_.truth_file ? fmt::format("ground-truth file {}", config_.truth_file->string())
-                                                     : fmt::format("same place index, tolerance {}", tolerance);
-    for (const Scored& m : methods)
-      results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.scores, truth, m.silent),
-                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION});
   }
 
   // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
@@ -446,28 +499,90 @@ void VprPipeline::evaluate() {
                           {"assigned_neurons", assigned},
                           {"hyperactive_neurons", hyperactive}});
   }
+  per_expert = gather_arrays(comm_, per_expert);
   // Neuron precision (the paper's comparison): of the test queries that made a neuron fire, the
-  // fraction that show the neuron's own place; hyperactive neurons against the others.
-  struct PrecisionSum {
-    double sum = 0.0;
-    std::size_t neurons = 0;
-  } hyper, other;
+  // fraction that show the neuron's own place; hyperactive neurons against the others. Each rank
+  // lists its neurons' precisions in expert order; rank 0 sums them in that order.
+  json precisions = json::array();
   for (std::size_t i = 0; i < experts.size(); ++i)
     for (std::size_t e = 0; e < experts[i].assignment.size(); ++e) {
       if (experts[i].assignment[e] == kUnassigned) continue;
-      const std::size_t own = experts[i].first_place - config_.test.first + static_cast<std::size_t>(experts[i].assignment[e]);
+      const std::size_t own_place = experts[i].first_place - config_.test.first + static_cast<std::size_t>(experts[i].assignment[e]);
       std::size_t fired = 0, right = 0;
       for (Eigen::Index q = 0; q < queries[i].rows(); ++q)
         if (queries[i](q, static_cast<Eigen::Index>(e)) > 0) {
           ++fired;
-          right += static_cast<std::size_t>(q) >= (own > config_.tolerance ? own - config_.tolerance : 0) &&
-                   static_cast<std::size_t>(q) <= own + config_.tolerance;
+          right += static_cast<std::size_t>(q) >= (own_place > config_.tolerance ? own_place - config_.tolerance : 0) &&
+                   static_cast<std::size_t>(q) <= own_place + config_.tolerance;
         }
       if (fired == 0) continue;
-      PrecisionSum& bucket = theta_h_ > 0 && activity[i][e] >= theta_h_ ? hyper : other;
-      bucket.sum += double(right) / double(fired);
-      ++bucket.neurons;
+      const bool hyperactive = theta_h_ > 0 && activity[i][e] >= theta_h_;
+      precisions.push_back({hyperactive, double(right) / double(fired)});
     }
+  precisions = gather_arrays(comm_, precisions);
+  std::vector<std::pair<std::uint32_t, RankedPlaces>> test_curve_rankings;
+  for (std::uint32_t theta : record_needed ? config_.theta_h_grid : std::vector<std::uint32_t>{})
+    test_curve_rankings.emplace_back(theta, gather_ranking(comm_, fuse_at(theta).block));
+
+  // The rest is rank 0's: the single-network baseline, the metrics and the files.
+  if (!comm_.is_root()) {
+    record_stage_time("evaluate", seconds_since(start));
+    return;
+  }
+  if (config_.single_snn) {
+    // The earlier single network: one excitatory neuron per place, trained on every test place.
+    ExpertConfig single = config_.expert;
+    single.excitatory = n;
+    const fs::path file = experts_ / "single-snn.nsx";
+    const Block whole{1'000'000, config_.test, false, 0};
+    ExpertModel model;
+    if (fs::exists(file)) {
+      model = load_expert(file, single.training_hash());
+      check_expert_fits(model, file, whole.index, config_.test, config_.seed);
+    } else {
+      PlaceImages references;
+      for (const auto& traverse : data_->references) references.emplace_back(traverse.data() + config_.test.first, n);
+      ProgressCounter counter(progress_, "single SNN", static_cast<std::size_t>(single.epochs) * references.size() * n);
+      model = train_expert(single, initial_expert(single, config_.seed, whole.index, config_.test.first, n), references,
+                           [&](std::size_t, std::size_t) { counter.add(); });
+      save_expert(file, model);
+    }
+    const SpikeCounts answers_single =
+        respond(single, model, std::span(data_->queries).subspan(config_.test.first, n), Pass::Query);
+    const std::vector<std::uint32_t> no_activity(n, 0);
+    const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
+    FusedScores fused = fuse(one, config_.test.first, n, 0);
+    methods.push_back({"single-snn (one neuron per place)", rank_places(fused.scores, 0, n), std::move(fused.silent), {}});
+  }
+
+  json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "evaluate") : json::object();
+  stages["evaluate"] = seconds_since(start);
+  std::vector<StageTime> stage_seconds;
+  for (const char* stage : {"train", "record", "calibrate", "evaluate"})
+    if (stages.contains(stage)) stage_seconds.push_back({stage, stages[stage].get<double>()});
+
+  std::vector<std::pair<std::size_t, std::string>> truths{{config_.tolerance, ""}};
+  if (config_.also_tolerance && *config_.also_tolerance != config_.tolerance)
+    truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance)});
+  results_.clear();
+  for (const auto& [tolerance, suffix] : truths) {
+    const GroundTruth truth = block_truth(data_->truth_file, config_.test, tolerance);
+    const std::string described = config_.truth_file ? fmt::format("ground-truth file {}", config_.truth_file->string())
+                                                     : fmt::format("same place index, tolerance {}", tolerance);
+    for (const Scored& m : methods)
+      results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.ranked, truth, m.silent),
+                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION});
+  }
+
+  struct PrecisionSum {
+    double sum = 0.0;
+    std::size_t neurons = 0;
+  } hyper, other;
+  for (const json& neuron : precisions) {
+    PrecisionSum& bucket = neuron[0].get<bool>() ? hyper : other;
+    bucket.sum += neuron[1].get<double>();
+    ++bucket.neurons;
+  }
   const json neuron_precision = {
       {"definition", "per assigned neuron that fired at a test query: correct queries / queries at which it fired; "
                      "mean over neurons"},
@@ -475,10 +590,8 @@ void VprPipeline::evaluate() {
       {"other", {{"neurons", other.neurons}, {"mean_precision", other.neurons ? other.sum / double(other.neurons) : 0.0}}}};
   json test_curve = json::array();
   const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
-  for (std::uint32_t theta : record_needed ? config_.theta_h_grid : std::vector<std::uint32_t>{}) {
-    const FusedScores fused = fuse(answers, config_.test.first, n, theta, config_.fusion, n);
-    test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(fused.scores, truth, fused.silent).p_at_100r}});
-  }
+  for (const auto& [theta, ranked] : test_curve_rankings)
+    test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(ranked, truth, silent).p_at_100r}});
   const json diagnostics = {{"theta_h", theta_h_}, {"neuron_precision", neuron_precision}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
                             {"theta_h_curve_calibration", calibration.at("curve")}};
   write_file_atomically(out_ / "diagnostics.json", diagnostics.dump(2));
@@ -490,8 +603,9 @@ VprPipeline::TestSet VprPipeline::test_set() {
   TestSet set;
   const json calibration = read_json(out_ / "calibration.json", "the test set");
   set.theta_h = calibration.at("theta_h").get<std::uint32_t>();
-  set.experts = load_experts(false);
-  for (const SpikeCounts& record : responses(false, Pass::Record, "record")) set.activity.push_back(place_activity(record));
+  set.experts = load_experts(false, false);
+  for (const SpikeCounts& record : responses(false, Pass::Record, "record", false))
+    set.activity.push_back(place_activity(record));
   set.queries.assign(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
                      data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
   return set;
@@ -517,7 +631,7 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
 }
 
 void VprPipeline::run() {
-  discard_results(out_);
+  if (comm_.is_root()) discard_results(out_);
   train();
   record();
   calibrate();

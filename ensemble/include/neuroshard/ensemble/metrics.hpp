@@ -26,6 +26,8 @@
 
 namespace neuroshard::ensemble {
 
+struct RankedPlaces;  // ranked_places.hpp
+
 // The N of the reported R@N.
 inline constexpr std::array<int, 6> kReportedRecallN{1, 5, 10, 15, 20, 25};
 // Evaluation computes R@N for every N in 1..kMaxRecallN.
@@ -64,6 +66,9 @@ inline constexpr const char* kPrAucRule = "step-wise average precision: sum_i (R
 // Throws ParameterError when the shapes of scores, truth and silent disagree (silent may be
 // empty: no query is silent), when the matrix is empty, or when a score is not finite.
 Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, const std::vector<bool>& silent = {});
+// The same from the ranking of the score matrix (rank_places; merged from column blocks scored
+// apart): evaluate(scores, ...) is evaluate(rank_places(scores, 0, places), ...).
+Evaluation evaluate(const RankedPlaces& ranked, const GroundTruth& truth, const std::vector<bool>& silent = {});
 
 // Sequence matching over L consecutive queries and places. With D = max(S) - S (max over the
 // whole matrix), D_L[q, p] is the mean of D[q + k, p + k] over k = 0 .. n - 1 with
@@ -72,6 +77,13 @@ Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, con
 // not penalised. Returns -D_L (higher = better), so evaluate() applies unchanged. For interior
 // cells -D_L = (sum_{k<L} S[q + k, p + k]) / L - max(S). L = 1 gives S - max(S).
 Eigen::MatrixXd sequence_scores(const Eigen::MatrixXd& scores, int length);
+
+// The same for one column block of a matrix scored in blocks: `columns` holds places
+// first_place .. first_place + own - 1 followed by the next min(L - 1, places - first_place - own)
+// places (the window's reach); `top` is the maximum of the whole matrix of `places` places.
+// Returns the own columns of sequence_scores of the whole matrix, bit for bit.
+Eigen::MatrixXd sequence_scores_of_block(const Eigen::MatrixXd& columns, std::size_t own, std::size_t first_place,
+                                         std::size_t places, double top, int length);
 
 // The silent flags that go with sequence_scores: query q is silent when every query of its
 // window q .. min(q + L, queries) - 1 is silent.

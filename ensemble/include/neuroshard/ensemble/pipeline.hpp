@@ -7,6 +7,11 @@
 //   calibrate  calibration queries, theta_h chosen on the calibration block only (OUT/calibration.json)
 //   evaluate   test queries, fusion with and without hyperactive neurons, sequence matching,
 //              baselines, results files and plots (OUT/results.*, OUT/diagnostics.json)
+// Run by several processes (a Communicator of several ranks), the experts are spread over the
+// ranks (expert_placement.hpp): each rank trains, records and answers the queries with its own
+// experts and scores their places; rank 0 gathers what the metrics need (distributed_scores.hpp)
+// and alone writes the stage, calibration, diagnostics and results files. The files of an
+// expert or a pass do not depend on the rank that made them: a run resumes with any number of ranks.
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -14,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "neuroshard/ensemble/communicator.hpp"
 #include "neuroshard/ensemble/expert.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
@@ -27,9 +33,9 @@ using StageProgress = std::function<void(const std::string& stage, std::size_t d
 class VprPipeline {
  public:
   // Trained experts live in `experts` (default OUT/experts): experts trained once serve every
-  // test-time variant.
+  // test-time variant. Every rank of `comm` constructs the pipeline and calls the same stages.
   VprPipeline(ProtocolConfig config, std::filesystem::path out, StageProgress progress = {},
-              std::filesystem::path experts = {});
+              std::filesystem::path experts = {}, const Communicator& comm = serial_communicator());
   ~VprPipeline();
 
   void train();
@@ -40,7 +46,8 @@ class VprPipeline {
 
   // What another backend (for example the fixed-point hardware emulation) needs to answer the
   // test queries and be scored exactly like the float ensemble: the trained test experts, their
-  // record-pass activity, the calibrated theta_h and the query images of the test block.
+  // record-pass activity, the calibrated theta_h and the query images of the test block. Every
+  // test expert, whatever the rank: a single-process operation.
   struct TestSet {
     std::vector<ExpertModel> experts;
     std::vector<std::vector<std::uint32_t>> activity;
@@ -53,6 +60,7 @@ class VprPipeline {
   MethodResult score(const std::string& method, const std::vector<SpikeCounts>& query_counts, const TestSet& set) const;
 
   const ProtocolConfig& config() const { return config_; }
+  // Filled by evaluate() on rank 0 (empty on the other ranks).
   const std::vector<MethodResult>& results() const { return results_; }
   std::uint32_t theta_h() const { return theta_h_; }
 
@@ -61,23 +69,30 @@ class VprPipeline {
     std::size_t index;
     PlaceRange places;
     bool calibration;
+    int rank;  // the rank that holds the expert
   };
   struct Data;
+  struct OwnPlaces;
 
   void load_data();
+  // The blocks of the calibration or test set: every one, or those of this rank only.
+  std::vector<const Block*> blocks_of(bool calibration, bool own_only) const;
+  OwnPlaces own_places(bool calibration) const;
   const PlaceRange& block_set(const Block& b) const { return b.calibration ? config_.calibration : config_.test; }
   std::filesystem::path expert_file(const Block& b) const;
   std::filesystem::path counts_file(const Block& b, const char* pass) const;
   std::uint64_t counts_hash(const Block& b, const char* pass) const;
-  std::vector<ExpertModel> load_experts(bool calibration) const;
+  std::vector<ExpertModel> load_experts(bool calibration, bool own_only = true) const;
   // Runs (or loads, when already on disk) one pass for the chosen blocks.
-  std::vector<SpikeCounts> responses(bool calibration, Pass pass, const std::string& stage);
+  std::vector<SpikeCounts> responses(bool calibration, Pass pass, const std::string& stage, bool own_only = true);
+  // Collective: the longest time of any rank, written by rank 0.
   void record_stage_time(const std::string& stage, double seconds);
 
   ProtocolConfig config_;
   std::filesystem::path out_;
   std::filesystem::path experts_;
   StageProgress progress_;
+  const Communicator& comm_;
   std::unique_ptr<Data> data_;
   std::vector<Block> blocks_;
   std::uint32_t theta_h_ = 0;

@@ -1,0 +1,35 @@
+#pragma once
+// Score matrices (queries x places) held in column blocks by the ranks of a communicator, each
+// rank the places of its own experts, and what evaluation needs of them gathered on rank 0: the
+// ranking of the whole matrix (ranked_places.hpp) and the silent queries. Only rankings travel,
+// never a whole matrix, so the memory of rank 0 grows with the queries, not with queries x places.
+// Every function here is collective.
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "neuroshard/ensemble/communicator.hpp"
+#include "neuroshard/ensemble/ranked_places.hpp"
+
+namespace neuroshard::ensemble {
+
+struct ScoreBlock {
+  Eigen::MatrixXd columns;     // queries x own places (a rank without places has none)
+  std::size_t first_place = 0;  // of the first column, counted in the whole matrix
+  std::size_t places = 0;       // of the whole matrix
+};
+
+// The ranking of the whole matrix on rank 0; an empty ranking on the other ranks.
+RankedPlaces gather_ranking(const Communicator& comm, const ScoreBlock& block);
+
+// The queries silent on every rank, on rank 0 (empty on the others).
+std::vector<bool> gather_silent(const Communicator& comm, const std::vector<bool>& silent);
+
+// Each rank's own columns of sequence_scores(whole matrix, L), for each L of `lengths`: the
+// maximum of the whole matrix and the columns a window reaches beyond the block come from the
+// other ranks.
+std::vector<ScoreBlock> sequence_blocks(const Communicator& comm, const ScoreBlock& block, std::span<const int> lengths);
+
+}  // namespace neuroshard::ensemble

@@ -1,0 +1,117 @@
+// The world of a build with MPI: the processes an MPI launcher started, through the MPI C API.
+// Only the main thread calls MPI (MPI_THREAD_FUNNELED); worker threads never do. MPI's default
+// error handler stays in place: a failed MPI call ends the whole run rather than leaving ranks
+// waiting for each other.
+#include <mpi.h>
+
+#include <fmt/format.h>
+
+#include <climits>
+#include <cstdlib>
+#include <numeric>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/ensemble/communicator.hpp"
+
+namespace neuroshard::ensemble {
+namespace {
+
+int message_size(std::string_view bytes) {
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX))
+    throw Error(fmt::format("a message of {} bytes between processes exceeds the MPI limit of {} bytes", bytes.size(),
+                            INT_MAX));
+  return static_cast<int>(bytes.size());
+}
+
+// Where each rank's part starts in the concatenation of all parts.
+std::vector<int> offsets_of(const std::vector<int>& sizes) {
+  std::vector<int> offsets(sizes.size(), 0);
+  long long total = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    offsets[r] = static_cast<int>(total);
+    total += sizes[r];
+  }
+  if (total > INT_MAX) throw Error(fmt::format("{} bytes gathered from the processes exceed the MPI limit", total));
+  return offsets;
+}
+
+std::vector<std::string> split(const std::string& all, const std::vector<int>& sizes, const std::vector<int>& offsets) {
+  std::vector<std::string> parts;
+  for (std::size_t r = 0; r < sizes.size(); ++r) parts.push_back(all.substr(offsets[r], sizes[r]));
+  return parts;
+}
+
+class MpiCommunicator final : public Communicator {
+ public:
+  MpiCommunicator() {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiCommunicator() override { MPI_Finalize(); }
+  MpiCommunicator(const MpiCommunicator&) = delete;
+  MpiCommunicator& operator=(const MpiCommunicator&) = delete;
+
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+
+  std::vector<std::string> gather(std::string_view bytes) const override {
+    int size = message_size(bytes);
+    std::vector<int> sizes(rank_ == 0 ? static_cast<std::size_t>(size_) : 0);
+    MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<int> offsets;
+    std::string all;
+    if (rank_ == 0) {
+      offsets = offsets_of(sizes);
+      all.resize(static_cast<std::size_t>(offsets.back()) + static_cast<std::size_t>(sizes.back()));
+    }
+    MPI_Gatherv(bytes.data(), size, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    return rank_ == 0 ? split(all, sizes, offsets) : std::vector<std::string>{};
+  }
+
+  std::vector<std::string> all_gather(std::string_view bytes) const override {
+    int size = message_size(bytes);
+    std::vector<int> sizes(static_cast<std::size_t>(size_));
+    MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    const std::vector<int> offsets = offsets_of(sizes);
+    std::string all(static_cast<std::size_t>(offsets.back()) + static_cast<std::size_t>(sizes.back()), '\0');
+    MPI_Allgatherv(bytes.data(), size, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, MPI_COMM_WORLD);
+    return split(all, sizes, offsets);
+  }
+
+  std::string broadcast(std::string_view bytes) const override {
+    int size = rank_ == 0 ? message_size(bytes) : 0;
+    MPI_Bcast(&size, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::string text = rank_ == 0 ? std::string(bytes) : std::string(static_cast<std::size_t>(size), '\0');
+    MPI_Bcast(text.data(), size, MPI_BYTE, 0, MPI_COMM_WORLD);
+    return text;
+  }
+
+  double max(double value) const override {
+    double result = value;
+    MPI_Allreduce(&value, &result, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return result;
+  }
+
+  [[noreturn]] void abort(int status) const override {
+    MPI_Abort(MPI_COMM_WORLD, status);
+    std::_Exit(status);  // MPI_Abort does not return; this only satisfies [[noreturn]]
+  }
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace
+
+bool built_with_mpi() { return true; }
+
+std::unique_ptr<Communicator> open_world() {
+  // MPI only for a launched job: a plain start stays free of MPI's run-time (and of its handlers).
+  if (launched_processes() == 0) return std::make_unique<SerialCommunicator>();
+  return std::make_unique<MpiCommunicator>();
+}
+
+}  // namespace neuroshard::ensemble
