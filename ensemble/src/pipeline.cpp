@@ -148,9 +148,11 @@ GroundTruth block_truth(const std::optional<GroundTruth>& file_truth, const Plac
 // run that fails never leaves the results of another run looking like its own.
 void discard_results(const fs::path& out) {
   remove_report(out);
-  std::error_code error;
-  fs::remove(out / "diagnostics.json", error);
-  if (error) throw Error(fmt::format("cannot remove '{}': {}", (out / "diagnostics.json").string(), error.message()));
+  for (const char* name : {"diagnostics.json", "predictions.csv"}) {
+    std::error_code error;
+    fs::remove(out / name, error);
+    if (error) throw Error(fmt::format("cannot remove '{}': {}", (out / name).string(), error.message()));
+  }
 }
 
 // Scores of this rank's experts for its own places of a set of `set_places` places; a rank
@@ -595,6 +597,7 @@ void VprPipeline::evaluate() {
   const json diagnostics = {{"theta_h", theta_h_}, {"neuron_precision", neuron_precision}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
                             {"theta_h_curve_calibration", calibration.at("curve")}};
   write_file_atomically(out_ / "diagnostics.json", diagnostics.dump(2));
+  write_file_atomically(out_ / "predictions.csv", predictions_csv(results_));
   record_stage_time("evaluate", seconds_since(start));
   write_report(out_, results_);
 }

@@ -429,6 +429,28 @@ std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results)
   return render_png(recall_chart(results));
 }
 
+std::string predictions_csv(std::span<const MethodResult> results) {
+  check_results(results);
+  std::string csv = "query";
+  for (const MethodResult& result : results) {
+    if (result.evaluation.predictions.size() != results.front().evaluation.predictions.size())
+      fail_parameter("predictions: method '{}' has {} queries, '{}' has {}", result.method,
+                     result.evaluation.predictions.size(), results.front().method,
+                     results.front().evaluation.predictions.size());
+    csv += "," + csv_field(result.method);
+  }
+  csv += "\n";
+  for (std::size_t q = 0; q < results.front().evaluation.predictions.size(); ++q) {
+    csv += std::to_string(q);
+    for (const MethodResult& result : results) {
+      const std::ptrdiff_t place = result.evaluation.predictions[q];
+      csv += place == kNoPrediction ? std::string(",") : fmt::format(",{}", place);
+    }
+    csv += "\n";
+  }
+  return csv;
+}
+
 void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);

@@ -3,9 +3,32 @@ if(NOT TARGET neuroshard)
   return()
 endif()
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.cpp)
 foreach(source ${TESTS})
   get_filename_component(name ${source} NAME_WE)
   neuroshard_test(tools_${name} SOURCES ${source} LIBS neuroshard::ensemble)
   target_compile_definitions(tools_${name} PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>")
   add_dependencies(tools_${name} neuroshard)
 endforeach()
+# Runs of several processes started by the MPI launcher (ctest label "mpi"): one reference run
+# of a single process, then runs of several processes compared with it.
+if(NEUROSHARD_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(tools_test_mpi test_mpi.cpp)
+  target_link_libraries(tools_test_mpi PRIVATE neuroshard::ensemble GTest::gtest_main)
+  target_compile_definitions(tools_test_mpi PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>"
+                             NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}"
+                             NEUROSHARD_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                             NEUROSHARD_MPI_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/corridor-small.toml"
+                             NEUROSHARD_MPI_WORK="${CMAKE_CURRENT_BINARY_DIR}/mpi-work")
+  add_dependencies(tools_test_mpi neuroshard)
+  foreach(test Reference TwoRanksGiveTheResultsOfOne ThreeRanksStageByStageGiveTheResultsOfOne
+               ExpertsOfTwoRanksResumeInOne ExpertsOfOneProcessResumeInTwoRanks AFailureOnOneRankEndsEveryRank)
+    add_test(NAME tools_mpi.${test} COMMAND tools_test_mpi --gtest_filter=Mpi.${test})
+    set_tests_properties(tools_mpi.${test} PROPERTIES LABELS mpi TIMEOUT 240 RESOURCE_LOCK neuroshard_mpi)
+    if(test STREQUAL "Reference")
+      set_tests_properties(tools_mpi.${test} PROPERTIES FIXTURES_SETUP neuroshard_mpi_reference)
+    else()
+      set_tests_properties(tools_mpi.${test} PROPERTIES FIXTURES_REQUIRED neuroshard_mpi_reference)
+    endif()
+  endforeach()
+endif()

@@ -43,9 +43,14 @@ inline std::string read_text(const std::filesystem::path& file) {
 class Program {
  public:
   // Starts `neuroshard args...` with stdout and stderr in files under `logs` (created).
-  Program(const std::vector<std::string>& args, const std::filesystem::path& logs) : logs_(logs) {
+  Program(const std::vector<std::string>& args, const std::filesystem::path& logs)
+      : Program(kProgram, args, logs) {}
+  // Starts `executable args...` (for example a launcher that starts neuroshard).
+  Program(const std::filesystem::path& executable, const std::vector<std::string>& args,
+          const std::filesystem::path& logs)
+      : logs_(logs) {
     std::filesystem::create_directories(logs_);
-    std::vector<std::string> argv_text{kProgram.string()};
+    std::vector<std::string> argv_text{executable.string()};
     argv_text.insert(argv_text.end(), args.begin(), args.end());
     const std::string out = (logs_ / "stdout").string(), err = (logs_ / "stderr").string();
     pid_ = ::fork();

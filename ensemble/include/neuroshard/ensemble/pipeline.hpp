@@ -6,7 +6,8 @@
 //   record     every expert shown every reference place of its block set (OUT/counts/record-*)
 //   calibrate  calibration queries, theta_h chosen on the calibration block only (OUT/calibration.json)
 //   evaluate   test queries, fusion with and without hyperactive neurons, sequence matching,
-//              baselines, results files and plots (OUT/results.*, OUT/diagnostics.json)
+//              baselines, results files and plots (OUT/results.*, OUT/diagnostics.json,
+//              OUT/predictions.csv)
 // Run by several processes (a Communicator of several ranks), the experts are spread over the
 // ranks (expert_placement.hpp): each rank trains, records and answers the queries with its own
 // experts and scores their places; rank 0 gathers what the metrics need (distributed_scores.hpp)

@@ -54,6 +54,11 @@ nlohmann::ordered_json results_to_json(std::span<const MethodResult> results);
 // tuned parameters are one column "name=value (source); ...".
 std::string results_csv(std::span<const MethodResult> results);
 
+// The prediction of every query by every method: a header line "query,<method>,..." and one row
+// per query, its index then each method's predicted place (indices of the evaluated queries and
+// places, counted from 0; empty for a silent query). The methods must have the same queries.
+std::string predictions_csv(std::span<const MethodResult> results);
+
 // Aligned text table: protocol, method, queries, P@100R, R@5, R@10, R@25, AUC, R@100P, ties, silent.
 std::string comparison_table(std::span<const MethodResult> results);
 
