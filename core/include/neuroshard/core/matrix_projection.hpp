@@ -2,7 +2,9 @@
 // A projection over a SynapseMatrix with a plasticity rule chosen at compile time, so that the
 // per-synapse work is inlined: no virtual call, allocation or branch on the rule per synapse.
 #include <algorithm>
+#include <array>
 #include <concepts>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -13,19 +15,26 @@
 
 namespace neuroshard {
 
-// A plasticity rule keeps its own per-synapse / per-target state and is told of every arrival
-// (on_pre, with the weight it may change) and of every target spike (on_post).
+// A plasticity rule keeps its own per-synapse / per-target state. At a learning step with
+// arrivals, begin_step returns the pre-synaptic update of that step, called as update(k, j, w)
+// for every arriving synapse k onto target j right after k has delivered its weight w (which the
+// update may change); on_arrival(g, step) tells of every arriving delay group g (the synapses of
+// one source with one delay, SynapseMatrix::group_index); on_post(m, j, step) of every target spike.
 template <class R>
-concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::uint32_t k, Index j, float& w) {
-  rule.begin_step(m, ctx);
-  rule.on_pre(k, j, w, ctx.step);
+concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::size_t g, std::uint32_t k,
+                                  Index j, float& w) {
+  rule.begin_step(m, ctx)(k, j, w);
+  rule.on_arrival(g, ctx.step);
   rule.on_post(m, j, ctx.step);
 };
 
 // The rule of a projection whose weights never change.
 struct StaticWeights {
-  void begin_step(SynapseMatrix&, const StepContext&) {}
-  void on_pre(std::uint32_t, Index, float&, Step) {}
+  struct NoUpdate {
+    void operator()(std::uint32_t, Index, float&) const {}
+  };
+  NoUpdate begin_step(SynapseMatrix&, const StepContext&) { return {}; }
+  void on_arrival(std::size_t, Step) {}
   void on_post(SynapseMatrix&, Index, Step) {}
 };
 
@@ -51,10 +60,9 @@ class MatrixProjection final : public ProjectionBase {
   std::size_t synapse_count() const override { return matrix_.size(); }
 
   void deliver_pre(const StepContext& ctx) override {
+    if (!source_.spikes().empty()) last_emission_ = ctx.step;
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
-    for (Index s : source_.spikes())
-      in_flight_.push_back({s, matrix_.row_begin(s), matrix_.row_end(s), ctx.step});
     if (static_weights_mode_)
       deliver_static(ctx.step);
     else
@@ -69,74 +77,119 @@ class MatrixProjection final : public ProjectionBase {
   }
 
  private:
-  // A source spike whose synapses have not all arrived: synapses [next, end) of its row are
-  // pending (rows are sorted by delay, so arrivals walk the row in order).
-  struct InFlight {
-    Index source;
-    std::uint32_t next, end;
-    Step emitted;
-  };
-
   // Delivery semantics, identical in both modes: the arrivals of one step at one target are
-  // summed in emission order (oldest spike first, then the order of the source's spike list)
-  // and the sum is added to the target's port.
+  // summed in emission order (oldest spike first, then the order of the source's spike list,
+  // then the order of the source's row) and the sum is added to the target's port.
   //
-  // Learning mode walks every in-flight spike at its arrival steps, so the plasticity rule sees
-  // each arrival and the weight it delivers is the weight at arrival.
+  // Learning mode finds the arrivals of each step in the source's spike queue (a spike emitted
+  // d steps ago delivers its delay group d), so the plasticity rule sees each arrival and the
+  // weight it delivers is the weight at arrival.
   void deliver_learning(const StepContext& ctx) {
-    rule_.begin_step(matrix_, ctx);
     float* __restrict arrivals = arrivals_.data();
-    float* __restrict weight = matrix_.weights().data();
-    const Index* __restrict target = matrix_.target_ids().data();
-    const std::uint16_t* __restrict delay = matrix_.delays().data();
-    std::size_t kept = 0;
-    for (std::size_t e = head_; e < in_flight_.size(); ++e) {
-      InFlight spike = in_flight_[e];
-      const auto d = static_cast<std::uint16_t>(ctx.step - spike.emitted);
-      const std::uint32_t first = spike.next;
-      for (; spike.next < spike.end && delay[spike.next] == d; ++spike.next) {
-        const std::uint32_t k = spike.next;
-        arrivals[target[k]] += weight[k];
-        rule_.on_pre(k, target[k], weight[k], ctx.step);
+    if (ctx.step - last_emission_ <= matrix_.max_delay_steps()) {  // else nothing is in flight
+      auto update = rule_.begin_step(matrix_, ctx);
+      const std::size_t count = collect_arrivals(ctx.step);
+      float* __restrict weight = matrix_.weights().data();
+      const Index* __restrict target = matrix_.target_ids().data();
+      const std::uint32_t* __restrict arriving = arriving_.data();
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t k = arriving[i];
+        const Index j = target[k];
+        arrivals[j] += weight[k];
+        update(k, j, weight[k]);
       }
-      events_ += spike.next - first;
-      if (spike.next < spike.end) in_flight_[head_ + kept++] = spike;
+      events_ += count;
     }
-    in_flight_.resize(head_ + kept);
     flush_arrivals(arrivals);
+  }
+
+  // Lists the synapses arriving at step `now`, in delivery order, in arriving_ and returns how
+  // many; tells the rule of each arriving delay group. One flat list keeps the delivery loop free
+  // of short, unpredictable per-group loops: each group is written as a fixed block of
+  // consecutive ids and the list advances by the group's size.
+  std::size_t collect_arrivals(Step now) {
+    const Step reach = std::min(now, matrix_.max_delay_steps());
+    const std::size_t stride = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
+    const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
+    std::uint32_t* out = arriving_.data();
+    std::size_t count = 0, room = arriving_.size();
+    SpikeHistory::Cursor emitted(source_.history(), now - reach);
+    for (Step d = reach; d >= 0; --d, emitted.forward()) {
+      for (Index s : emitted.spikes()) {
+        const std::size_t g = static_cast<std::size_t>(s) * stride + static_cast<std::size_t>(d);
+        const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
+        rule_.on_arrival(g, now);
+        // A step's arrivals are bounded by its spikes' rows: the list grows in the first steps only.
+        if (count + size + kBlock > room) [[unlikely]] {
+          arriving_.resize(2 * (count + size + kBlock));
+          out = arriving_.data();
+          room = arriving_.size();
+        }
+        write_consecutive(out + count, first, size);
+        count += size;
+      }
+    }
+    return count;
+  }
+
+  // out[0, size) = first, first + 1, ...: one fixed block of kBlock values (one or two vector
+  // stores, no loop to mispredict for the usual small group), then the rest if any. The block is
+  // a GCC/Clang vector type because the vectoriser leaves the equivalent loop scalar here.
+  static void write_consecutive(std::uint32_t* out, std::uint32_t first, std::uint32_t size) {
+    using Block = std::uint32_t __attribute__((vector_size(kBlock * sizeof(std::uint32_t))));
+    const Block block = first + Block{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    std::memcpy(out, &block, sizeof block);
+    for (std::uint32_t i = kBlock; i < size; ++i) out[i] = first + i;
   }
 
   // Static mode: weights cannot change before arrival, so a spike's whole row is scattered into
   // a ring of future arrival sums when it is emitted (one contiguous pass, no per-step search).
   void deliver_static(Step now) {
-    const std::size_t n = matrix_.targets();
-    float* __restrict ring = ring_.data();
+    const std::size_t slot = static_cast<std::size_t>(now) & ring_mask_;
+    for (Index s : source_.spikes()) {
+      scatter(s, now, matrix_.row_begin(s));
+      count_arrivals(s, now);
+    }
+    events_ += std::exchange(arrival_count_[slot], 0u);
+    flush_arrivals(ring_.data() + slot * matrix_.targets());
+  }
+
+  // Adds the synapses [from, row end) of a spike of `source` emitted at `emitted` to the ring.
+  // ring_offset_[k] = delay * targets + target places synapse k relative to the emission slot;
+  // rows are sorted by delay, so the synapses that wrap around the ring's end are the row's tail.
+  void scatter(Index source, Step emitted, std::uint32_t from) {
+    const std::size_t n = matrix_.targets(), slots = ring_mask_ + 1;
+    const std::size_t slot = static_cast<std::size_t>(emitted) & ring_mask_;
+    const std::uint32_t last = matrix_.row_end(source);
     const float* __restrict weight = matrix_.weights().data();
-    const Index* __restrict target = matrix_.target_ids().data();
-    const std::uint16_t* __restrict delay = matrix_.delays().data();
-    std::uint32_t* __restrict arriving = arrival_count_.data();
+    float* __restrict ring = ring_.data();
+    if (ring_offset_.empty()) {  // offsets beyond 32 bits: computed per synapse
+      const Index* __restrict target = matrix_.target_ids().data();
+      const std::uint16_t* __restrict delay = matrix_.delays().data();
+      for (std::uint32_t k = from; k < last; ++k)
+        ring[(static_cast<std::size_t>(emitted + delay[k]) & ring_mask_) * n + target[k]] += weight[k];
+      return;
+    }
+    const Step first_wrapped = static_cast<Step>(slots - slot);
+    const std::uint32_t wrap =
+        first_wrapped > matrix_.max_delay_steps() ? last : std::max(from, matrix_.group_begin(source, first_wrapped));
+    const std::uint32_t* __restrict offset = ring_offset_.data();
+    const std::size_t here = slot * n;
+    for (std::uint32_t k = from; k < wrap; ++k) ring[here + offset[k]] += weight[k];
+    const std::size_t wrapped = here - slots * n;  // modulo 2^64: wrapped + offset = offset - (slots - slot) * n
+    for (std::uint32_t k = wrap; k < last; ++k) ring[wrapped + offset[k]] += weight[k];
+  }
+
+  // Events count on arrival, as in learning mode: the size of each delay group of a spike
+  // emitted now goes to the slot of its arrival step (two contiguous passes around the wrap).
+  void count_arrivals(Index source, Step now) {
     const std::size_t slot = static_cast<std::size_t>(now) & ring_mask_;
     const std::size_t groups = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
     const std::size_t before_wrap = std::min(groups, ring_mask_ + 1 - slot);
-    for (Index s : source_.spikes()) {
-      const std::uint32_t first = matrix_.row_begin(s), last = matrix_.row_end(s);
-      for (std::uint32_t k = first; k < last; ++k)
-        ring[(static_cast<std::size_t>(now + delay[k]) & ring_mask_) * n + target[k]] += weight[k];
-      // Events count on arrival, as in learning mode: the size of each delay group goes to the
-      // slot of its arrival step (two contiguous passes around the ring's wrap).
-      const std::uint32_t* __restrict offset = matrix_.group_offsets(s).data();
-      for (std::size_t d = 0; d < before_wrap; ++d) arriving[slot + d] += offset[d + 1] - offset[d];
-      for (std::size_t d = before_wrap; d < groups; ++d) arriving[d - before_wrap] += offset[d + 1] - offset[d];
-    }
-    events_ += std::exchange(arriving[slot], 0u);
-    // Keep the list of in-flight spikes (needed only to switch back to learning): drop the ones
-    // whose last synapse has arrived.
-    while (head_ < in_flight_.size() && in_flight_[head_].emitted + matrix_.max_delay_steps() < now + 1) ++head_;
-    if (head_ > 1024 && head_ * 2 > in_flight_.size()) {
-      in_flight_.erase(in_flight_.begin(), in_flight_.begin() + static_cast<std::ptrdiff_t>(head_));
-      head_ = 0;
-    }
-    flush_arrivals(ring + (static_cast<std::size_t>(now) & ring_mask_) * n);
+    const std::uint32_t* __restrict offset = matrix_.group_offsets(source).data();
+    std::uint32_t* __restrict arriving = arrival_count_.data();
+    for (std::size_t d = 0; d < before_wrap; ++d) arriving[slot + d] += offset[d + 1] - offset[d];
+    for (std::size_t d = before_wrap; d < groups; ++d) arriving[d - before_wrap] += offset[d + 1] - offset[d];
   }
 
   void flush_arrivals(float* __restrict arrivals) {
@@ -149,47 +202,54 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
+  // Learning mode keeps none (it reads the spike queue); static mode receives the synapses of the
+  // last max_delay steps' spikes that arrive from `now` on, oldest spike first.
   void switch_mode(Step now, bool to_static) {
-    const std::size_t n = matrix_.targets();
-    const float* weight = matrix_.weights().data();
-    const std::uint16_t* delay = matrix_.delays().data();
     if (to_static) {
-      if (ring_.empty()) {
-        std::size_t slots = 1;
-        while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
-        ring_.assign(slots * n, 0.f);
-        arrival_count_.assign(slots, 0);
-        ring_mask_ = slots - 1;
-      }
-      for (std::size_t e = head_; e < in_flight_.size(); ++e)
-        for (std::uint32_t k = in_flight_[e].next; k < in_flight_[e].end; ++k) {
-          const std::size_t slot = static_cast<std::size_t>(in_flight_[e].emitted + delay[k]) & ring_mask_;
-          ring_[slot * n + matrix_.target(k)] += weight[k];
-          ++arrival_count_[slot];
+      if (ring_.empty()) allocate_ring();
+      const Step reach = std::min(now, matrix_.max_delay_steps());
+      SpikeHistory::Cursor emitted(source_.history(), now - reach);
+      const std::uint16_t* delay = matrix_.delays().data();
+      for (Step age = reach; age >= 1; --age, emitted.forward())
+        for (Index s : emitted.spikes()) {
+          const std::uint32_t from = matrix_.group_begin(s, age);
+          scatter(s, now - age, from);
+          for (std::uint32_t k = from; k < matrix_.row_end(s); ++k)
+            ++arrival_count_[static_cast<std::size_t>(now - age + delay[k]) & ring_mask_];
         }
     } else {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
-      std::size_t kept = 0;
-      for (std::size_t e = head_; e < in_flight_.size(); ++e) {
-        InFlight spike = in_flight_[e];
-        spike.next = matrix_.row_begin(spike.source);
-        while (spike.next < spike.end && spike.emitted + delay[spike.next] < now) ++spike.next;
-        if (spike.next < spike.end) in_flight_[head_ + kept++] = spike;
-      }
-      in_flight_.resize(head_ + kept);
     }
     static_weights_mode_ = to_static;
   }
 
+  void allocate_ring() {
+    const std::size_t n = matrix_.targets();
+    std::size_t slots = 1;
+    while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
+    ring_.assign(slots * n, 0.f);
+    arrival_count_.assign(slots, 0);
+    ring_mask_ = slots - 1;
+    if ((static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) * n <= UINT32_MAX) {
+      ring_offset_.resize(matrix_.size());
+      for (std::uint32_t k = 0; k < matrix_.size(); ++k)
+        ring_offset_[k] = static_cast<std::uint32_t>(matrix_.delay(k) * n + matrix_.target(k));
+    }
+  }
+
+  static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
+  static_assert(kBlock == 16, "write_consecutive spells out one block");
+
   SynapseMatrix matrix_;
   Rule rule_;
   bool static_weights_mode_ = false;
-  std::vector<InFlight> in_flight_;  // oldest first, from head_
-  std::size_t head_ = 0;
+  Step last_emission_ = INT64_MIN / 2;  // the last step a source neuron fired
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
+  std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with a block of slack
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot, static mode
+  std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target, static mode
   std::size_t ring_mask_ = 0;
 };
 

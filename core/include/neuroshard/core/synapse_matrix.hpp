@@ -30,6 +30,14 @@ class SynapseMatrix {
   std::size_t size() const { return target_.size(); }
   Step max_delay_steps() const { return max_delay_; }
 
+  // A delay group is the synapses of one source with one delay (they arrive together); its id is
+  // group_index(source, delay), in [0, groups()).
+  std::size_t groups() const { return sources_ * stride(); }
+  std::size_t group_index(Index source, Step delay) const { return group_of(source, delay); }
+  std::size_t group_of_synapse(std::uint32_t k) const { return group_of(source_[k], delay_[k]); }
+  // The first synapse of group g, which is also the end of group g - 1 (g <= groups()).
+  std::uint32_t group_boundary(std::size_t g) const { return group_offset_[g]; }
+
   // Synapses of `source` whose delay is `delay` steps: [first, last).
   std::uint32_t group_begin(Index source, Step delay) const { return group_offset_[group_of(source, delay)]; }
   std::uint32_t group_end(Index source, Step delay) const { return group_offset_[group_of(source, delay) + 1]; }

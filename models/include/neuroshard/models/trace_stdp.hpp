@@ -4,7 +4,8 @@
 //   pre-synaptic arrival:  g += w (delivery) ; pre = 1 ; w = clip(w + sign * nu_pre * post1)
 //   post-synaptic spike:   w = clip(w + nu_post * pre * post2_before) ; post1 = post2 = 1
 // sign = +1 is the reference code; sign = -1 is the original depression of Diehl & Cook.
-// Traces live as last-event steps; decays are read from tables of exp(-n dt / tau), cut to zero
+// Traces live as last-event steps (the pre-synaptic one per delay group: its synapses arrive
+// together); decays are read from tables of exp(-n dt / tau), cut to zero
 // below 1e-12 (an effect under the resolution of a float weight).
 #include <algorithm>
 #include <cmath>
@@ -43,17 +44,28 @@ class TraceStdp {
     pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms());
     post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms());
     post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms());
-    last_arrival_.assign(m.size(), kNeverArrived);
+    if (m.groups() > UINT32_MAX)
+      fail_parameter("trace STDP: {} delay groups (sources x (max delay + 1)), expected at most 2^32 - 1", m.groups());
+    last_arrival_.assign(m.groups(), kNeverArrived);
+    group_of_synapse_.resize(m.size());
+    for (std::uint32_t k = 0; k < m.size(); ++k) group_of_synapse_[k] = static_cast<std::uint32_t>(m.group_of_synapse(k));
     last_post_.assign(m.targets(), kNever);
     w_min_ = static_cast<float>(p_.w_min);
     w_max_ = static_cast<float>(p_.w_max);
     pre_increment_.assign(m.targets(), 0.f);
   }
 
-  // Once per step before arrivals: the pre-term increment of every target (post1 decayed to now).
+  // The pre-synaptic update of one step: w = clip(w + sign * nu_pre * post1 of the target).
+  struct PreUpdate {
+    const float* __restrict increment;
+    float w_min, w_max;
+    void operator()(std::uint32_t, Index j, float& w) const { w = std::clamp(w + increment[j], w_min, w_max); }
+  };
+
+  // Before the arrivals of a step: the pre-term increment of every target (post1 decayed to now).
   // Branch-free (the tables end in a zero that every elapsed time beyond them maps to), so the
   // loop vectorises with gathers.
-  void begin_step(SynapseMatrix&, const StepContext& ctx) {
+  PreUpdate begin_step(SynapseMatrix&, const StepContext& ctx) {
     if (ctx.step - epoch_ > kRebaseAfter) rebase(ctx.step);
     const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
     const Step last_entry = static_cast<Step>(post1_table_.size()) - 1;
@@ -62,12 +74,11 @@ class TraceStdp {
     float* __restrict increment = pre_increment_.data();
     for (std::size_t j = 0; j < last_post_.size(); ++j)
       increment[j] = static_cast<float>(scale * table[std::min(ctx.step - last_post[j], last_entry)]);
+    return {pre_increment_.data(), w_min_, w_max_};
   }
 
-  void on_pre(std::uint32_t k, Index j, float& w, Step t) {
-    last_arrival_[k] = static_cast<std::int32_t>(t - epoch_);
-    w = std::clamp(w + pre_increment_[j], w_min_, w_max_);
-  }
+  // The synapses of one delay group arrive together, so they share their pre-synaptic trace.
+  void on_arrival(std::size_t group, Step t) { last_arrival_[group] = static_cast<std::int32_t>(t - epoch_); }
 
   void on_post(SynapseMatrix& m, Index j, Step t) {
     const double post2 = trace(post2_table_, t - last_post_[j]);
@@ -95,7 +106,8 @@ class TraceStdp {
   static constexpr Step kRebaseAfter = Step{1} << 30;
 
   Step arrival_step(std::uint32_t k) const {
-    return last_arrival_[k] == kNeverArrived ? kNever : epoch_ + last_arrival_[k];
+    const std::int32_t a = last_arrival_[group_of_synapse_[k]];
+    return a == kNeverArrived ? kNever : epoch_ + a;
   }
   void rebase(Step now) {
     const Step shift = now - epoch_ - (Step{1} << 20);
@@ -122,7 +134,8 @@ class TraceStdp {
   std::vector<double> pre_table_, post1_table_, post2_table_;
   Step epoch_ = 0;
   float w_min_ = 0.f, w_max_ = 1.f;
-  std::vector<std::int32_t> last_arrival_;  // per synapse, steps after epoch_
+  std::vector<std::int32_t> last_arrival_;  // per delay group, steps after epoch_
+  std::vector<std::uint32_t> group_of_synapse_;
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
 };
