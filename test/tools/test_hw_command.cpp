@@ -1,0 +1,197 @@
+// `neuroshard hw compare` and `neuroshard hw compile` on real Corridor places, as a user runs
+// them: the files they write, what those files hold, resuming from kept answers, the same
+// answers for any thread count, and one-line errors for bad input.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "neuroshard/ensemble/result_file.hpp"
+#include "program.hpp"
+
+namespace neuroshard::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Two test experts of 80 neurons, 5 epochs: the whole protocol in about a second.
+std::string config_text() {
+  return R"(protocol = "hardware"
+seed = 4
+[data]
+root = ")" + std::string(NEUROSHARD_SHARED_DATA) + R"("
+reference = { folder = "corridor/ref", pattern = "*.jpg" }
+query = { folder = "corridor/query", pattern = "*.jpg" }
+[places]
+calibration = [0, 4]
+test = [4, 12]
+block_size = 4
+[ground_truth]
+tolerance = 1
+[network]
+excitatory = 80
+[training]
+epochs = 5
+assignment_epochs = 2
+[regularisation]
+theta_h_grid = [0, 2, 4]
+[evaluation]
+sequence_lengths = [2]
+)";
+}
+
+json without_timings(const fs::path& results_file) {
+  json document = json::parse(read_text(results_file));
+  for (json& entry : document.at("results")) entry.erase("stage_seconds");
+  document.erase("checksum");
+  return document;
+}
+
+class HwCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    suite_ = fs::temp_directory_path() / ("neuroshard-hw-" + std::to_string(::getpid()));
+    fs::remove_all(suite_);
+    fs::create_directories(suite_);
+    std::ofstream(config()) << config_text();
+    compared_ = run_program(compare_arguments(out(), "2"), suite_ / "logs-compare");
+  }
+  static void TearDownTestSuite() { fs::remove_all(suite_); }
+
+  static fs::path config() { return suite_ / "hardware.toml"; }
+  static fs::path out() { return suite_ / "run"; }
+  static std::vector<std::string> compare_arguments(const fs::path& folder, const std::string& threads) {
+    return {"hw",       "compare", "--config",         config().string(), "--out", folder.string(), "--threads",
+            threads,    "--energy-queries", "3", "--with-current", "--no-progress"};
+  }
+
+  static fs::path suite_;
+  static Finished compared_;
+};
+
+fs::path HwCommand::suite_;
+Finished HwCommand::compared_;
+
+TEST_F(HwCommand, CompareWritesTheFloatAndFixedResultsSideBySide) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  // results_fixed.json is a results file like results.json: versioned, checksummed, one entry per model.
+  const auto results = ensemble::check_results_file(out() / "results_fixed.json");
+  std::vector<std::string> methods;
+  for (const auto& entry : results.at("results")) methods.push_back(entry.at("method"));
+  EXPECT_EQ(methods, (std::vector<std::string>{"ensemble-snn-float-conductance", "ensemble-snn-float-current",
+                                               "ensemble-snn-fixed-current"}));
+  for (const auto& entry : results.at("results")) {
+    EXPECT_EQ(entry.at("queries"), 8);
+    EXPECT_GE(entry.at("p_at_100r").get<double>(), 0.0);
+    EXPECT_LE(entry.at("p_at_100r").get<double>(), 1.0);
+  }
+
+  const json comparison = json::parse(read_text(out() / "hardware_comparison.json"));
+  EXPECT_EQ(comparison.at("experts"), 2);
+  EXPECT_EQ(comparison.at("queries"), 8);
+  EXPECT_EQ(comparison.at("profile"), "loihi1");
+  EXPECT_GE(comparison.at("cores").get<int>(), 2);  // at least one core per expert
+  EXPECT_GE(comparison.at("chips").get<int>(), 1);
+  const json& backends = comparison.at("backends");
+  ASSERT_EQ(backends.size(), 3u);
+  EXPECT_EQ(backends[0].at("prediction_agreement"), 1.0);  // the reference agrees with itself
+  for (const json& b : backends) {
+    EXPECT_GE(b.at("prediction_agreement").get<double>(), 0.0);
+    EXPECT_LE(b.at("prediction_agreement").get<double>(), 1.0);
+    EXPECT_GT(b.at("spikes_per_query").get<double>(), 0.0);
+  }
+  // Energy is priced from counted operations of the fixed-point run: dynamic and static both there.
+  const json& energy = comparison.at("energy");
+  EXPECT_EQ(energy.at("queries_priced"), 3);
+  EXPECT_GT(energy.at("dynamic_energy_per_query_j").get<double>(), 0.0);
+  EXPECT_GT(energy.at("total_energy_per_query_j").get<double>(), energy.at("dynamic_energy_per_query_j").get<double>());
+
+  EXPECT_TRUE(fs::exists(out() / "hardware_comparison.txt"));
+  EXPECT_TRUE(fs::exists(out() / "hardware" / "hardware_report.json"));
+  EXPECT_NE(compared_.out.find("ensemble-snn-fixed-current"), std::string::npos) << compared_.out;
+  EXPECT_NE(compared_.out.find("uJ"), std::string::npos) << compared_.out;
+  // Each backend's answers of each expert are kept for resuming.
+  for (const char* backend : {"float_conductance", "float_current", "fixed_current"})
+    for (int block : {1, 2}) EXPECT_TRUE(fs::exists(out() / "counts" / ("hw-" + std::string(backend) + "-000" + std::to_string(block) + ".nsc")));
+}
+
+TEST_F(HwCommand, RunAgainReusesTheKeptAnswersAndAgrees) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path kept = out() / "counts" / "hw-fixed_current-0001.nsc";
+  const auto written = fs::last_write_time(kept);
+  const json before = without_timings(out() / "results_fixed.json");
+  const Finished again = run_program(compare_arguments(out(), "2"), suite_ / "logs-again");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(fs::last_write_time(kept), written) << "the kept answers were computed again";
+  EXPECT_EQ(without_timings(out() / "results_fixed.json"), before);
+}
+
+TEST_F(HwCommand, TheSameAnswersForOneThreadAsForTwo) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const json two = without_timings(out() / "results_fixed.json");
+  const std::string two_comparison = read_text(out() / "hardware_comparison.json");
+  for (const auto& entry : fs::directory_iterator(out() / "counts"))
+    if (entry.path().filename().string().starts_with("hw-")) fs::remove(entry.path());
+  const Finished one = run_program(compare_arguments(out(), "1"), suite_ / "logs-one-thread");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(without_timings(out() / "results_fixed.json"), two);
+  EXPECT_EQ(read_text(out() / "hardware_comparison.json"), two_comparison);
+}
+
+TEST_F(HwCommand, CompileWritesTheHardwareReportOfEveryTrainedExpert) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path report_folder = suite_ / "compiled";
+  const Finished compiled = run_program({"hw", "compile", "--model", (out() / "experts").string(), "--config",
+                                         config().string(), "--profile", "loihi2", "--out", report_folder.string()},
+                                        suite_ / "logs-compile");
+  ASSERT_EQ(compiled.exit_code, 0) << compiled.err;
+  const json report = json::parse(read_text(report_folder / "hardware_report.json"));
+  EXPECT_EQ(report.at("experts").size(), 3u);  // the calibration expert and the two test experts
+  EXPECT_EQ(report.at("profile").at("name"), "loihi2");
+  EXPECT_FALSE(report.at("allocation").at("cores").empty());
+  EXPECT_TRUE(fs::exists(report_folder / "hardware_report.txt"));
+  EXPECT_NE(compiled.out.find("loihi2"), std::string::npos) << compiled.out;
+}
+
+TEST_F(HwCommand, CompileOfAFolderWithoutExpertsSaysSoInOneLine) {
+  const fs::path empty = suite_ / "no-experts";
+  fs::create_directories(empty);
+  const Finished f = run_program({"hw", "compile", "--model", empty.string(), "--config", config().string(), "--out",
+                                  (suite_ / "never").string()},
+                                 suite_ / "logs-empty");
+  EXPECT_EQ(f.exit_code, 1);
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find(empty.string()), std::string::npos) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("no trained expert"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(suite_ / "never" / "hardware_report.json"));
+}
+
+TEST_F(HwCommand, AnUnknownProfileIsNamed) {
+  const Finished f = run_program({"hw", "compile", "--model", (out() / "experts").string(), "--config",
+                                  config().string(), "--profile", "loihi9", "--out", (suite_ / "never").string()},
+                                 suite_ / "logs-profile");
+  EXPECT_EQ(f.exit_code, 1);
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("loihi9"), std::string::npos) << f.err;
+}
+
+TEST_F(HwCommand, ExpertsOfAnotherConfigurationAreRefused) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  std::string other = config_text();
+  other.replace(other.find("epochs = 5"), 10, "epochs = 6");
+  std::ofstream(suite_ / "other.toml") << other;
+  const Finished f = run_program({"hw", "compile", "--model", (out() / "experts").string(), "--config",
+                                  (suite_ / "other.toml").string(), "--out", (suite_ / "never").string()},
+                                 suite_ / "logs-other");
+  EXPECT_EQ(f.exit_code, 1);
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("expert-0000.nsx"), std::string::npos) << f.err;
+}
+
+}  // namespace
+}  // namespace neuroshard::testing
