@@ -4,6 +4,7 @@
 // number per source per step, the gap to the next spike is drawn from the matching geometric
 // distribution (same law, ~1 draw per spike). Changing the rates redraws every gap, which is exact
 // because the process is memoryless.
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <queue>
@@ -30,9 +31,17 @@ struct PoissonSource {
 
   using Pending = std::pair<Step, Index>;  // (step of the next spike, source)
 
+  // The next spike of every source with a non-zero rate, by step: the sources due within
+  // kHorizon steps are kept in per-step lists of a ring (no ordering work per spike); the few
+  // due later wait in a heap and move to the ring as their step comes near.
+  static constexpr std::size_t kHorizon = 4096;  // a power of two
+  static constexpr Index kNone = UINT32_MAX;
+
   struct State {
     std::vector<float> rate_hz;
-    std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending;
+    std::vector<Index> due_first = std::vector<Index>(kHorizon, kNone);  // per ring slot: a source due then
+    std::vector<Index> due_next;  // per source: the next source due at the same step
+    std::priority_queue<Pending, std::vector<Pending>, std::greater<>> later;
     bool redraw = true;
 
     void set_rates(std::span<const float> rates) {
@@ -61,18 +70,27 @@ struct PoissonSource {
 
   static void integrate(State&, const Constants&, const StepContext&) {}
 
+  // Fires the sources due now, in increasing source order (the order in which their next gaps
+  // are drawn, so the random stream is consumed the same way whatever the bookkeeping).
   static void threshold(State& s, const Constants& c, const StepContext& ctx, std::vector<Index>& spikes) {
     if (s.redraw) {
-      s.pending = {};
+      std::fill(s.due_first.begin(), s.due_first.end(), kNone);
+      s.due_next.assign(s.rate_hz.size(), kNone);
+      s.later = {};
       for (Index i = 0; i < s.rate_hz.size(); ++i) schedule(s, c, ctx, i, ctx.step);
       s.redraw = false;
     }
-    while (!s.pending.empty() && s.pending.top().first == ctx.step) {
-      const Index i = s.pending.top().second;
-      s.pending.pop();
-      spikes.push_back(i);
-      schedule(s, c, ctx, i, ctx.step + 1);
+    while (!s.later.empty() && s.later.top().first < ctx.step + static_cast<Step>(kHorizon)) {
+      const auto [step, i] = s.later.top();
+      s.later.pop();
+      enter(s, step, i);
     }
+    Index& first = s.due_first[static_cast<std::size_t>(ctx.step) & (kHorizon - 1)];
+    const std::size_t begin = spikes.size();
+    for (Index i = first; i != kNone; i = s.due_next[i]) spikes.push_back(i);
+    first = kNone;
+    std::sort(spikes.begin() + static_cast<std::ptrdiff_t>(begin), spikes.end());
+    for (std::size_t n = begin; n < spikes.size(); ++n) schedule(s, c, ctx, spikes[n], ctx.step + 1);
   }
 
   static void reset(State&, const Constants&, const StepContext&, std::span<const Index>) {}
@@ -82,7 +100,18 @@ struct PoissonSource {
  private:
   static void schedule(State& s, const Constants& c, const StepContext& ctx, Index i, Step from) {
     const double p = s.rate_hz[i] * c.dt_s;
-    if (p > 0.0) s.pending.emplace(from + ctx.rng->geometric(p), i);
+    if (!(p > 0.0)) return;
+    const Step step = from + ctx.rng->geometric(p);
+    if (step < ctx.step + static_cast<Step>(kHorizon))
+      enter(s, step, i);
+    else
+      s.later.emplace(step, i);
+  }
+  // Into the ring slot of `step`, which holds only sources due at that step (step - now < kHorizon).
+  static void enter(State& s, Step step, Index i) {
+    Index& first = s.due_first[static_cast<std::size_t>(step) & (kHorizon - 1)];
+    s.due_next[i] = first;
+    first = i;
   }
 };
 
