@@ -37,39 +37,13 @@ void insert(double* scores, std::size_t* places, std::size_t& held, double s, st
   places[i] = p;
 }
 
-template <typename T>
-void put(std::string& out, const T& value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-template <typename T>
-void put_all(std::string& out, const std::vector<T>& values) {
-  out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-}
-
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  T get() {
-    T value;
-    take(&value, sizeof(T));
-    return value;
-  }
-  template <typename T>
-  void get_all(std::vector<T>& values) {
-    take(values.data(), values.size() * sizeof(T));
-  }
-  bool done() const { return at_ == bytes_.size(); }
-
- private:
-  void take(void* to, std::size_t n) {
-    if (bytes_.size() - at_ < n) fail_parameter("ranked places: message of {} bytes is truncated", bytes_.size());
-    std::memcpy(to, bytes_.data() + at_, n);
-    at_ += n;
-  }
-  std::string_view bytes_;
-  std::size_t at_ = 0;
+// One query's record: entries held, then kRankingDepth scores, then kRankingDepth places.
+struct Record {
+  std::uint64_t held;
+  double score[kRankingDepth];
+  std::uint64_t place[kRankingDepth];
 };
+static_assert(sizeof(Record) == kRankingRecordBytes);
 
 }  // namespace
 
@@ -113,29 +87,52 @@ RankedPlaces merge_rankings(std::span<const RankedPlaces> parts) {
   return merged;
 }
 
-std::string to_bytes(const RankedPlaces& ranked) {
-  std::string out;
-  put(out, static_cast<std::uint64_t>(ranked.queries));
-  put(out, static_cast<std::uint64_t>(ranked.places));
-  put_all(out, ranked.held);
-  put_all(out, ranked.score);
-  put_all(out, ranked.place);
+std::string to_records(const RankedPlaces& ranked) {
+  std::string out(ranked.queries * kRankingRecordBytes, '\0');
+  for (std::size_t q = 0; q < ranked.queries; ++q) {
+    Record r{};
+    r.held = ranked.held[q];
+    for (std::size_t i = 0; i < ranked.held[q]; ++i) {
+      r.score[i] = ranked.score[q * kRankingDepth + i];
+      r.place[i] = ranked.place[q * kRankingDepth + i];
+    }
+    std::memcpy(out.data() + q * kRankingRecordBytes, &r, sizeof(r));
+  }
   return out;
 }
 
-RankedPlaces ranked_places_from_bytes(std::string_view bytes) {
-  Reader in(bytes);
-  const auto queries = in.get<std::uint64_t>();
-  const auto places = in.get<std::uint64_t>();
-  if (queries > bytes.size()) fail_parameter("ranked places: {} queries in a message of {} bytes", queries, bytes.size());
+RankedPlaces ranked_places_from_records(std::string_view records, std::size_t queries, std::size_t places) {
+  if (records.size() != queries * kRankingRecordBytes)
+    fail_parameter("ranked places: {} bytes are not the records of {} queries", records.size(), queries);
   RankedPlaces ranked = empty_ranking(queries, places);
-  in.get_all(ranked.held);
-  in.get_all(ranked.score);
-  in.get_all(ranked.place);
-  if (!in.done()) fail_parameter("ranked places: {} bytes do not hold {} queries", bytes.size(), queries);
-  for (std::size_t q = 0; q < queries; ++q)
-    if (ranked.held[q] > kRankingDepth) fail_parameter("ranked places: query {} holds {} places", q, ranked.held[q]);
+  for (std::size_t q = 0; q < queries; ++q) {
+    Record r;
+    std::memcpy(&r, records.data() + q * kRankingRecordBytes, sizeof(r));
+    if (r.held > kRankingDepth) fail_parameter("ranked places: query {} holds {} places", q, r.held);
+    ranked.held[q] = r.held;
+    for (std::size_t i = 0; i < r.held; ++i) {
+      if (r.place[i] >= places) fail_parameter("ranked places: query {} ranks place {} of {}", q, r.place[i], places);
+      ranked.score[q * kRankingDepth + i] = r.score[i];
+      ranked.place[q * kRankingDepth + i] = r.place[i];
+    }
+  }
   return ranked;
+}
+
+void merge_ranking_records(const char* from, char* into, std::size_t count) {
+  for (std::size_t q = 0; q < count; ++q) {
+    Record a, b;
+    std::memcpy(&a, from + q * kRankingRecordBytes, sizeof(a));
+    std::memcpy(&b, into + q * kRankingRecordBytes, sizeof(b));
+    std::size_t held = std::min<std::size_t>(b.held, kRankingDepth);
+    std::size_t places[kRankingDepth];
+    for (std::size_t i = 0; i < held; ++i) places[i] = b.place[i];
+    for (std::size_t i = 0; i < std::min<std::size_t>(a.held, kRankingDepth); ++i)
+      insert(b.score, places, held, a.score[i], a.place[i]);
+    b.held = held;
+    for (std::size_t i = 0; i < held; ++i) b.place[i] = places[i];
+    std::memcpy(into + q * kRankingRecordBytes, &b, sizeof(b));
+  }
 }
 
 }  // namespace neuroshard::ensemble

@@ -106,11 +106,26 @@ TEST(RankedPlaces, EvaluationOfMergedBlocksIsTheEvaluationOfTheMatrix) {
   EXPECT_EQ(a.silent, 2u);
 }
 
-TEST(RankedPlaces, BytesRoundTripAndTruncationIsRefused) {
+TEST(RankedPlaces, RecordsRoundTripAndBadRecordsAreRefused) {
   const RankedPlaces r = rank_places(tied_scores(4, 9, 4), 3, 20);
-  const std::string bytes = to_bytes(r);
-  expect_same_ranking(ranked_places_from_bytes(bytes), r);
-  EXPECT_THROW(ranked_places_from_bytes(bytes.substr(0, bytes.size() - 1)), ParameterError);
+  const std::string records = to_records(r);
+  ASSERT_EQ(records.size(), 4 * kRankingRecordBytes);
+  expect_same_ranking(ranked_places_from_records(records, 4, 20), r);
+  EXPECT_THROW(ranked_places_from_records(records.substr(0, records.size() - 1), 4, 20), ParameterError);
+  EXPECT_THROW(ranked_places_from_records(records, 4, 11), ParameterError);  // place 11 of 11
+}
+
+TEST(RankedPlaces, RecordsMergeLikeRankings) {
+  // As a reduction over ranks merges them: pairwise, in any grouping.
+  const Eigen::MatrixXd scores = tied_scores(30, 70, 9);
+  const std::vector<ScoreBlock> blocks = split(scores, {20, 0, 25, 25});
+  std::vector<std::string> records;
+  for (const ScoreBlock& b : blocks) records.push_back(to_records(rank_places(b.columns, b.first_place, b.places)));
+  std::string left = records[0], right = records[3];
+  merge_ranking_records(records[1].data(), left.data(), 30);
+  merge_ranking_records(records[2].data(), right.data(), 30);
+  merge_ranking_records(left.data(), right.data(), 30);
+  expect_same_ranking(ranked_places_from_records(right, 30, 70), rank_places(scores, 0, 70));
 }
 
 TEST(RankedPlaces, ANonFiniteScoreIsNamed) {

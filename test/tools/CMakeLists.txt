@@ -21,7 +21,7 @@ if(NEUROSHARD_MPI AND MPIEXEC_EXECUTABLE)
                              NEUROSHARD_MPI_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/corridor-small.toml"
                              NEUROSHARD_MPI_WORK="${CMAKE_CURRENT_BINARY_DIR}/mpi-work")
   add_dependencies(tools_test_mpi neuroshard)
-  foreach(test Reference TwoRanksGiveTheResultsOfOne ThreeRanksStageByStageGiveTheResultsOfOne
+  foreach(test Reference TwoRanksGiveTheResultsOfOne ThreeRanksStageByStageGiveTheResultsOfOne EightRanksGiveTheResultsOfOne
                ExpertsOfTwoRanksResumeInOne ExpertsOfOneProcessResumeInTwoRanks AFailureOnOneRankEndsEveryRank)
     add_test(NAME tools_mpi.${test} COMMAND tools_test_mpi --gtest_filter=Mpi.${test})
     set_tests_properties(tools_mpi.${test} PROPERTIES LABELS mpi TIMEOUT 240 RESOURCE_LOCK neuroshard_mpi)

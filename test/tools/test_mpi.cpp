@@ -1,4 +1,4 @@
-// The program run as several processes (mpirun): a small corridor protocol run by 2 and 3 ranks
+// The program run as several processes (mpirun): a small corridor protocol run by 2, 3 and 8 ranks
 // ends with the results of a single process, number for number and prediction for prediction
 // (the protocol's weak experts leave many tied scores, so tie-breaking across ranks is covered),
 // experts written by one number of ranks are resumed by another, and a failure on one rank ends
@@ -117,6 +117,15 @@ TEST(Mpi, ThreeRanksStageByStageGiveTheResultsOfOne) {
     const Finished three = run_ranks(3, stage, out);
     ASSERT_EQ(three.exit_code, 0) << stage << ": " << three.err;
   }
+  expect_same_as_reference(out);
+}
+
+TEST(Mpi, EightRanksGiveTheResultsOfOne) {
+  // More ranks than calibration experts, one test expert a rank (the single-place one alone):
+  // the windows of sequence matching (L = 12) reach over two ranks.
+  const fs::path out = fresh("eight-ranks");
+  const Finished eight = run_ranks(8, "run", out);
+  ASSERT_EQ(eight.exit_code, 0) << eight.err;
   expect_same_as_reference(out);
 }
 

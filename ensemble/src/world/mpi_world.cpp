@@ -41,6 +41,13 @@ std::vector<std::string> split(const std::string& all, const std::vector<int>& s
   return parts;
 }
 
+// MPI calls a reduction's operator through a plain function; the merge it stands for is set
+// just before each reduction (only the main thread calls MPI).
+Communicator::RecordMerge active_merge = nullptr;
+void merge_records(void* from, void* into, int* count, MPI_Datatype*) {
+  active_merge(static_cast<const char*>(from), static_cast<char*>(into), static_cast<std::size_t>(*count));
+}
+
 class MpiCommunicator final : public Communicator {
  public:
   MpiCommunicator() {
@@ -78,6 +85,34 @@ class MpiCommunicator final : public Communicator {
     std::string all(static_cast<std::size_t>(offsets.back()) + static_cast<std::size_t>(sizes.back()), '\0');
     MPI_Allgatherv(bytes.data(), size, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, MPI_COMM_WORLD);
     return split(all, sizes, offsets);
+  }
+
+  std::string reduce(std::string_view records, std::size_t record_bytes, RecordMerge merge) const override {
+    if (record_bytes == 0 || records.size() % record_bytes != 0 || record_bytes > static_cast<std::size_t>(INT_MAX))
+      throw Error(fmt::format("a reduction of {} bytes in records of {} bytes", records.size(), record_bytes));
+    const int count = message_size(records) / static_cast<int>(record_bytes);
+    MPI_Datatype record;
+    MPI_Type_contiguous(static_cast<int>(record_bytes), MPI_BYTE, &record);
+    MPI_Type_commit(&record);
+    MPI_Op op;
+    MPI_Op_create(&merge_records, 1, &op);
+    active_merge = merge;
+    std::string merged(rank_ == 0 ? records.size() : 0, '\0');
+    MPI_Reduce(records.data(), merged.data(), count, record, op, 0, MPI_COMM_WORLD);
+    MPI_Op_free(&op);
+    MPI_Type_free(&record);
+    return merged;
+  }
+
+  std::string shift_down(std::string_view bytes) const override {
+    const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+    const int above = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+    int size = message_size(bytes), received = 0;
+    MPI_Sendrecv(&size, 1, MPI_INT, below, 0, &received, 1, MPI_INT, above, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::string text(static_cast<std::size_t>(received), '\0');
+    MPI_Sendrecv(bytes.data(), size, MPI_BYTE, below, 1, text.data(), received, MPI_BYTE, above, 1, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+    return text;
   }
 
   std::string broadcast(std::string_view bytes) const override {

@@ -20,8 +20,17 @@ class Communicator {
 
   // Every rank's bytes in rank order on rank 0; an empty list on the other ranks.
   virtual std::vector<std::string> gather(std::string_view bytes) const = 0;
+  // Merges two arrays of `count` records each: into[i] becomes the merge of from[i] and into[i].
+  using RecordMerge = void (*)(const char* from, char* into, std::size_t count);
+  // Every rank's records (each `record_bytes` long, the same number on every rank) merged record
+  // by record on rank 0, along a tree of the ranks: rank 0 holds one array at a time, however
+  // many ranks there are. `merge` must be associative and commutative. Empty on the other ranks.
+  virtual std::string reduce(std::string_view records, std::size_t record_bytes, RecordMerge merge) const = 0;
   // Every rank's bytes in rank order on every rank.
   virtual std::vector<std::string> all_gather(std::string_view bytes) const = 0;
+  // Every rank r sends its bytes to rank r - 1 and returns those of rank r + 1 (nothing on the
+  // last rank): the exchange of neighbours in rank order.
+  virtual std::string shift_down(std::string_view bytes) const = 0;
   // Rank 0's bytes on every rank (the argument of the other ranks is ignored).
   virtual std::string broadcast(std::string_view bytes) const = 0;
   // The largest of the ranks' values, on every rank.
@@ -38,6 +47,8 @@ class SerialCommunicator final : public Communicator {
   int size() const override { return 1; }
   std::vector<std::string> gather(std::string_view bytes) const override { return {std::string(bytes)}; }
   std::vector<std::string> all_gather(std::string_view bytes) const override { return {std::string(bytes)}; }
+  std::string reduce(std::string_view records, std::size_t, RecordMerge) const override { return std::string(records); }
+  std::string shift_down(std::string_view) const override { return {}; }
   std::string broadcast(std::string_view bytes) const override { return std::string(bytes); }
   double max(double value) const override { return value; }
   [[noreturn]] void abort(int status) const override;

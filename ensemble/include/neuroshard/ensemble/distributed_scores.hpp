@@ -2,7 +2,8 @@
 // Score matrices (queries x places) held in column blocks by the ranks of a communicator, each
 // rank the places of its own experts, and what evaluation needs of them gathered on rank 0: the
 // ranking of the whole matrix (ranked_places.hpp) and the silent queries. Only rankings travel,
-// never a whole matrix, so the memory of rank 0 grows with the queries, not with queries x places.
+// never a whole matrix, and they are merged on the way (a reduction), so the memory of rank 0
+// grows with the queries, not with the places or the ranks.
 // Every function here is collective.
 #include <Eigen/Core>
 
@@ -21,7 +22,8 @@ struct ScoreBlock {
   std::size_t places = 0;       // of the whole matrix
 };
 
-// The ranking of the whole matrix on rank 0; an empty ranking on the other ranks.
+// The ranking of the whole matrix on rank 0, merged along a tree of the ranks (rank 0 holds one
+// ranking at a time); an empty ranking on the other ranks.
 RankedPlaces gather_ranking(const Communicator& comm, const ScoreBlock& block);
 
 // The queries silent on every rank, on rank 0 (empty on the others).

@@ -39,8 +39,13 @@ RankedPlaces rank_places(const Eigen::MatrixXd& scores, std::size_t first_place,
 // Throws ParameterError when the parts disagree in queries or places.
 RankedPlaces merge_rankings(std::span<const RankedPlaces> parts);
 
-// A byte string for sending a ranking to another process, and back.
-std::string to_bytes(const RankedPlaces& ranked);
-RankedPlaces ranked_places_from_bytes(std::string_view bytes);
+// A ranking as one fixed-size record per query (entries held, scores, places), for sending to
+// another process: records of two rankings of the same queries merge record by record.
+inline constexpr std::size_t kRankingRecordBytes = 8 + kRankingDepth * 16;
+std::string to_records(const RankedPlaces& ranked);
+// Throws ParameterError when the bytes are not `queries` valid records.
+RankedPlaces ranked_places_from_records(std::string_view records, std::size_t queries, std::size_t places);
+// into[i] = the merged ranking of from[i] and into[i], for `count` records (associative and commutative).
+void merge_ranking_records(const char* from, char* into, std::size_t count);
 
 }  // namespace neuroshard::ensemble
