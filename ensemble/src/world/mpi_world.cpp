@@ -1,14 +1,19 @@
 // The world of a build with MPI: the processes an MPI launcher started, through the MPI C API.
 // Only the main thread calls MPI (MPI_THREAD_FUNNELED); worker threads never do. MPI's default
 // error handler stays in place: a failed MPI call ends the whole run rather than leaving ranks
-// waiting for each other.
+// waiting for each other. A rank that reaches a collective operation early (its experts done
+// before the others') waits asleep, not in MPI's busy polling, which would take the CPU from
+// ranks still working on the same cores.
 #include <mpi.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cstdlib>
 #include <numeric>
+#include <thread>
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/communicator.hpp"
@@ -48,6 +53,19 @@ void merge_records(void* from, void* into, int* count, MPI_Datatype*) {
   active_merge(static_cast<const char*>(from), static_cast<char*>(into), static_cast<std::size_t>(*count));
 }
 
+// Returns once every rank has called it, sleeping (at most a few milliseconds at a time) until then.
+void arrive_all() {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  auto pause = std::chrono::microseconds(50);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(pause);
+    pause = std::min(2 * pause, std::chrono::microseconds(5000));
+  }
+}
+
 class MpiCommunicator final : public Communicator {
  public:
   MpiCommunicator() {
@@ -64,6 +82,7 @@ class MpiCommunicator final : public Communicator {
   int size() const override { return size_; }
 
   std::vector<std::string> gather(std::string_view bytes) const override {
+    arrive_all();
     int size = message_size(bytes);
     std::vector<int> sizes(rank_ == 0 ? static_cast<std::size_t>(size_) : 0);
     MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -78,6 +97,7 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::vector<std::string> all_gather(std::string_view bytes) const override {
+    arrive_all();
     int size = message_size(bytes);
     std::vector<int> sizes(static_cast<std::size_t>(size_));
     MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -88,6 +108,7 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::string reduce(std::string_view records, std::size_t record_bytes, RecordMerge merge) const override {
+    arrive_all();
     if (record_bytes == 0 || records.size() % record_bytes != 0 || record_bytes > static_cast<std::size_t>(INT_MAX))
       throw Error(fmt::format("a reduction of {} bytes in records of {} bytes", records.size(), record_bytes));
     const int count = message_size(records) / static_cast<int>(record_bytes);
@@ -105,6 +126,7 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::string shift_down(std::string_view bytes) const override {
+    arrive_all();
     const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
     const int above = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
     int size = message_size(bytes), received = 0;
@@ -116,6 +138,7 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::string broadcast(std::string_view bytes) const override {
+    arrive_all();
     int size = rank_ == 0 ? message_size(bytes) : 0;
     MPI_Bcast(&size, 1, MPI_INT, 0, MPI_COMM_WORLD);
     std::string text = rank_ == 0 ? std::string(bytes) : std::string(static_cast<std::size_t>(size), '\0');
@@ -124,6 +147,7 @@ class MpiCommunicator final : public Communicator {
   }
 
   double max(double value) const override {
+    arrive_all();
     double result = value;
     MPI_Allreduce(&value, &result, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
     return result;
