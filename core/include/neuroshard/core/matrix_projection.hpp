@@ -60,7 +60,7 @@ class MatrixProjection final : public ProjectionBase {
   std::size_t synapse_count() const override { return matrix_.size(); }
 
   void deliver_pre(const StepContext& ctx) override {
-    if (!source_.spikes().empty()) last_emission_ = ctx.step;
+    track_window(source_.spikes().size());
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
     if (static_weights_mode_)
@@ -86,7 +86,7 @@ class MatrixProjection final : public ProjectionBase {
   // weight it delivers is the weight at arrival.
   void deliver_learning(const StepContext& ctx) {
     float* __restrict arrivals = arrivals_.data();
-    if (ctx.step - last_emission_ <= matrix_.max_delay_steps()) {  // else nothing is in flight
+    if (window_spikes_ > 0) {  // else nothing is in flight
       auto update = rule_.begin_step(matrix_, ctx);
       const std::size_t count = collect_arrivals(ctx.step);
       float* __restrict weight = matrix_.weights().data();
@@ -95,8 +95,10 @@ class MatrixProjection final : public ProjectionBase {
       for (std::size_t i = 0; i < count; ++i) {
         const std::uint32_t k = arriving[i];
         const Index j = target[k];
-        arrivals[j] += weight[k];
-        update(k, j, weight[k]);
+        float w = weight[k];
+        arrivals[j] += w;
+        update(k, j, w);
+        weight[k] = w;
       }
       events_ += count;
     }
@@ -111,20 +113,17 @@ class MatrixProjection final : public ProjectionBase {
     const Step reach = std::min(now, matrix_.max_delay_steps());
     const std::size_t stride = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
     const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
-    std::uint32_t* out = arriving_.data();
-    std::size_t count = 0, room = arriving_.size();
+    // Room for the largest possible step: every spike in flight delivering a largest group.
+    const std::size_t bound = window_spikes_ * largest_group_ + kBlock;
+    if (arriving_.size() < bound) arriving_.resize(bound);
+    std::uint32_t* __restrict out = arriving_.data();
+    std::size_t count = 0;
     SpikeHistory::Cursor emitted(source_.history(), now - reach);
     for (Step d = reach; d >= 0; --d, emitted.forward()) {
       for (Index s : emitted.spikes()) {
         const std::size_t g = static_cast<std::size_t>(s) * stride + static_cast<std::size_t>(d);
         const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
         rule_.on_arrival(g, now);
-        // A step's arrivals are bounded by its spikes' rows: the list grows in the first steps only.
-        if (count + size + kBlock > room) [[unlikely]] {
-          arriving_.resize(2 * (count + size + kBlock));
-          out = arriving_.data();
-          room = arriving_.size();
-        }
         write_consecutive(out + count, first, size);
         count += size;
       }
@@ -238,13 +237,29 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
+  // Counts the source spikes of the last max_delay + 1 steps (the spikes in flight), given this step's.
+  void track_window(std::size_t spikes_now) {
+    std::size_t& oldest = window_[window_slot_];
+    window_spikes_ += spikes_now - oldest;
+    oldest = spikes_now;
+    window_slot_ = window_slot_ + 1 == window_.size() ? 0 : window_slot_ + 1;
+  }
+
+  static std::size_t largest_group_of(const SynapseMatrix& m) {
+    std::size_t largest = 0;
+    for (std::size_t g = 0; g < m.groups(); ++g) largest = std::max<std::size_t>(largest, m.group_boundary(g + 1) - m.group_boundary(g));
+    return largest;
+  }
+
   static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
   static_assert(kBlock == 16, "write_consecutive spells out one block");
 
   SynapseMatrix matrix_;
   Rule rule_;
   bool static_weights_mode_ = false;
-  Step last_emission_ = INT64_MIN / 2;  // the last step a source neuron fired
+  std::vector<std::size_t> window_ = std::vector<std::size_t>(static_cast<std::size_t>(matrix_.max_delay_steps()) + 1, 0);
+  std::size_t window_slot_ = 0, window_spikes_ = 0;  // the slot of the oldest step; spikes in the window
+  std::size_t largest_group_ = largest_group_of(matrix_);
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
   std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with a block of slack
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode

@@ -43,6 +43,9 @@ class TraceStdp {
   void attach(const SynapseMatrix& m, const TimeGrid& time) {
     pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms());
     post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms());
+    const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
+    pre_increment_table_.clear();
+    for (double post1 : post1_table_) pre_increment_table_.push_back(static_cast<float>(scale * post1));
     post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms());
     if (m.groups() > UINT32_MAX)
       fail_parameter("trace STDP: {} delay groups (sources x (max delay + 1)), expected at most 2^32 - 1", m.groups());
@@ -62,18 +65,17 @@ class TraceStdp {
     void operator()(std::uint32_t, Index j, float& w) const { w = std::clamp(w + increment[j], w_min, w_max); }
   };
 
-  // Before the arrivals of a step: the pre-term increment of every target (post1 decayed to now).
-  // Branch-free (the tables end in a zero that every elapsed time beyond them maps to), so the
-  // loop vectorises with gathers.
+  // Before the arrivals of a step: the pre-term increment of every target, sign * nu_pre * post1
+  // decayed to now, read from a table of those products. Branch-free (the tables end in a zero
+  // that every elapsed time beyond them maps to), so the loop vectorises with gathers.
   PreUpdate begin_step(SynapseMatrix&, const StepContext& ctx) {
     if (ctx.step - epoch_ > kRebaseAfter) rebase(ctx.step);
-    const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
-    const Step last_entry = static_cast<Step>(post1_table_.size()) - 1;
-    const double* __restrict table = post1_table_.data();
+    const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
+    const float* __restrict table = pre_increment_table_.data();
     const Step* __restrict last_post = last_post_.data();
     float* __restrict increment = pre_increment_.data();
     for (std::size_t j = 0; j < last_post_.size(); ++j)
-      increment[j] = static_cast<float>(scale * table[std::min(ctx.step - last_post[j], last_entry)]);
+      increment[j] = table[std::min(ctx.step - last_post[j], last_entry)];
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
@@ -132,6 +134,7 @@ class TraceStdp {
 
   Parameters p_;
   std::vector<double> pre_table_, post1_table_, post2_table_;
+  std::vector<float> pre_increment_table_;  // float(sign * nu_pre * post1_table_[n])
   Step epoch_ = 0;
   float w_min_ = 0.f, w_max_ = 1.f;
   std::vector<std::int32_t> last_arrival_;  // per delay group, steps after epoch_
