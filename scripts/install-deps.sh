@@ -21,7 +21,7 @@ packages=(
   # fuzzing: clang with libFuzzer
   clang libclang-rt-14-dev
   # multi-process runs
-  openmpi-bin libopenmpi-dev libboost-mpi-dev
+  openmpi-bin libopenmpi-dev
 )
 
 export DEBIAN_FRONTEND=noninteractive
