@@ -60,6 +60,7 @@ class MatrixProjection final : public ProjectionBase {
   std::size_t synapse_count() const override { return matrix_.size(); }
 
   void deliver_pre(const StepContext& ctx) override {
+    if (first_step_ == kNotYet) first_step_ = ctx.step;
     track_window(source_.spikes().size());
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
@@ -110,7 +111,7 @@ class MatrixProjection final : public ProjectionBase {
   // of short, unpredictable per-group loops: each group is written as a fixed block of
   // consecutive ids and the list advances by the group's size.
   std::size_t collect_arrivals(Step now) {
-    const Step reach = std::min(now, matrix_.max_delay_steps());
+    const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
     const std::size_t stride = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
     const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
     // Room for the largest possible step: every spike in flight delivering a largest group.
@@ -206,7 +207,7 @@ class MatrixProjection final : public ProjectionBase {
   void switch_mode(Step now, bool to_static) {
     if (to_static) {
       if (ring_.empty()) allocate_ring();
-      const Step reach = std::min(now, matrix_.max_delay_steps());
+      const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
       SpikeHistory::Cursor emitted(source_.history(), now - reach);
       const std::uint16_t* delay = matrix_.delays().data();
       for (Step age = reach; age >= 1; --age, emitted.forward())
@@ -260,6 +261,9 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<std::size_t> window_ = std::vector<std::size_t>(static_cast<std::size_t>(matrix_.max_delay_steps()) + 1, 0);
   std::size_t window_slot_ = 0, window_spikes_ = 0;  // the slot of the oldest step; spikes in the window
   std::size_t largest_group_ = largest_group_of(matrix_);
+  // The first step this projection delivered: spikes emitted before it existed never arrive.
+  static constexpr Step kNotYet = INT64_MIN;
+  Step first_step_ = kNotYet;
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
   std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with a block of slack
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
