@@ -104,7 +104,8 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
 
   std::vector<hw::ExpertNetwork> networks;
   for (const auto& expert : set.experts) networks.push_back(hardware_expert(config.expert, expert));
-  HardwareComparison comparison{config.protocol, experts, queries, hw::compile(networks, profile, compile_options), {}};
+  HardwareComparison comparison{config.protocol, experts, queries, set.theta_h,
+                                hw::compile(networks, profile, compile_options), {}};
 
   std::vector<std::vector<float>> rates;
   std::uint64_t queries_hash = 0xcbf29ce484222325ull;
@@ -200,6 +201,7 @@ nlohmann::ordered_json HardwareComparison::to_json() const {
                              {"protocol", protocol},
                              {"experts", experts},
                              {"queries", queries},
+                             {"theta_h", theta_h},
                              {"profile", report.profile.name},
                              {"cores", report.allocation.cores.size()},
                              {"chips", report.allocation.chips},

@@ -44,6 +44,7 @@ struct BackendAnswers {
 struct HardwareComparison {
   std::string protocol;
   std::size_t experts = 0, queries = 0;
+  std::uint32_t theta_h = 0;  // the float ensemble's, chosen on the calibration block
   hw::HardwareReport report;  // with the priced energy queries
   std::vector<BackendAnswers> answers;
 

@@ -127,7 +127,7 @@ void run_compare(const HwOptions& options) {
   ensemble::write_file_atomically(out / "hardware_comparison.txt", comparison->to_table());
   std::cout << comparison->to_table();
   std::cout << fmt::format("theta_h = {} (chosen on the calibration block, float); results in {}\n",
-                           pipeline.theta_h(), (out / "results_fixed.json").string());
+                           comparison->theta_h, (out / "results_fixed.json").string());
 }
 
 void add_hardware_options(CLI::App* command, HwOptions& options) {

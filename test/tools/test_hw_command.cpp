@@ -95,6 +95,10 @@ TEST_F(HwCommand, CompareWritesTheFloatAndFixedResultsSideBySide) {
   EXPECT_EQ(comparison.at("experts"), 2);
   EXPECT_EQ(comparison.at("queries"), 8);
   EXPECT_EQ(comparison.at("profile"), "loihi1");
+  // The float ensemble's theta_h, from its calibration, masks both models.
+  const json calibration = json::parse(read_text(out() / "calibration.json"));
+  EXPECT_EQ(comparison.at("theta_h"), calibration.at("theta_h"));
+  EXPECT_NE(compared_.out.find("theta_h = " + calibration.at("theta_h").dump() + " "), std::string::npos) << compared_.out;
   EXPECT_GE(comparison.at("cores").get<int>(), 2);  // at least one core per expert
   EXPECT_GE(comparison.at("chips").get<int>(), 1);
   const json& backends = comparison.at("backends");
