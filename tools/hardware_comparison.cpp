@@ -41,10 +41,13 @@ std::string method_name(hw::Backend backend) {
 std::uint64_t answers_hash(const ensemble::ProtocolConfig& config, const ensemble::ExpertModel& expert,
                            hw::Backend backend, const hw::ResourceProfile& profile, const hw::CompileOptions& options,
                            std::uint64_t queries_hash) {
+  const std::string what = fmt::format("{} {} {} {} {}", config.expert.hash(), config.seed, expert.block,
+                                       expert.first_place, hw::backend_name(backend));
+  // The float reference model does not depend on the chip: its answers serve every profile.
+  if (backend == hw::Backend::FloatConductance) return fnv(queries_hash, what);
   const auto& q = options.quantiser;
-  return fnv(queries_hash, fmt::format("{} {} {} {} {} {} {} {} {} {}", config.expert.hash(), config.seed, expert.block,
-                                       expert.first_place, hw::backend_name(backend), profile.name, q.weight_bits,
-                                       int(q.rounding), int(q.thresholds), options.mapping.hw_dt_ms));
+  return fnv(queries_hash, fmt::format("{} {} {} {} {} {}", what, profile.name, q.weight_bits, int(q.rounding),
+                                       int(q.thresholds), options.mapping.hw_dt_ms));
 }
 
 SpikeCounts to_counts(const std::vector<std::vector<std::uint32_t>>& per_presentation, std::size_t neurons) {
