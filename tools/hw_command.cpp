@@ -15,13 +15,8 @@
 #include "neuroshard/ensemble/result_file.hpp"
 #include "neuroshard/hw/compile.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
+#include "command_setup.hpp"
 #include "hardware_comparison.hpp"
-#include "interrupt.hpp"
-#include "progress_bar.hpp"
-
-#ifndef NEUROSHARD_DEFAULT_CONFIG
-#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
-#endif
 
 namespace neuroshard::tools {
 
@@ -57,12 +52,7 @@ hw::CompileOptions compile_options(const HwOptions& options) {
 }
 
 ensemble::ProtocolConfig protocol_config(const HwOptions& options) {
-  const fs::path file = options.config.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(options.config);
-  std::optional<fs::path> data_root;
-  if (!options.data_root.empty()) data_root = options.data_root;
-  ensemble::ProtocolConfig config = ensemble::load_protocol_config(file, data_root);
-  if (options.threads >= 0) config.threads = static_cast<unsigned>(options.threads);
-  return config;
+  return load_command_config(config_path(options.config), options.data_root, options.threads);
 }
 
 void write_hardware_report(const hw::HardwareReport& report, const fs::path& folder) {
@@ -89,11 +79,8 @@ void run_compare(const HwOptions& options) {
   const ensemble::ProtocolConfig config = protocol_config(options);
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
-  auto bar = std::make_shared<ProgressBar>(!options.no_progress);
-  ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
-    throw_if_interrupted();
-    bar->update(s, done, total);
-  }, options.experts);
+  InterruptibleRun interruptible(!options.no_progress, out);
+  ensemble::VprPipeline pipeline(config, out, interruptible.progress(), options.experts);
   ComparisonOptions comparison_options;
   comparison_options.backends = {hw::Backend::FloatConductance};
   if (options.with_current) comparison_options.backends.push_back(hw::Backend::FloatCurrent);
@@ -101,13 +88,11 @@ void run_compare(const HwOptions& options) {
   comparison_options.energy_queries = options.energy_queries;
   comparison_options.threads = config.threads;
   comparison_options.counts_folder = out / "counts";
-  comparison_options.progress = [bar](std::size_t done, std::size_t total) {
-    throw_if_interrupted();
-    bar->update("hardware queries", done, total);
+  comparison_options.progress = [progress = interruptible.progress()](std::size_t done, std::size_t total) {
+    progress("hardware queries", done, total);
   };
-  const InterruptHandler interrupts;
   std::optional<HardwareComparison> comparison;
-  try {
+  interruptible.run([&] {
     // The float ensemble's stages, where not done yet: the same experts, mask and theta_h serve both.
     if (!fs::exists(out / "calibration.json")) {
       pipeline.train();
@@ -115,12 +100,7 @@ void run_compare(const HwOptions& options) {
       pipeline.calibrate();
     }
     comparison = compare_backends(pipeline, profile, compile_options(options), comparison_options);
-  } catch (const Interrupted&) {
-    bar->finish();
-    throw Interrupted(fmt::format("interrupted; what was finished is kept in {}: run the same command again to resume",
-                                  out.string()));
-  }
-  bar->finish();
+  });
   write_hardware_report(comparison->report, out / "hardware");
   ensemble::write_file_atomically(out / "results_fixed.json", ensemble::results_file_text(comparison->results()));
   ensemble::write_file_atomically(out / "hardware_comparison.json", comparison->to_json().dump(2) + "\n");

@@ -8,19 +8,14 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <thread>
 
 #include "neuroshard/ensemble/communicator.hpp"
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
+#include "command_setup.hpp"
 #include "interrupt.hpp"
-#include "progress_bar.hpp"
-
-#ifndef NEUROSHARD_DEFAULT_CONFIG
-#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
-#endif
 
 namespace neuroshard::tools {
 
@@ -44,11 +39,8 @@ std::string one_line(std::string text) {
 }
 
 void run_stage_on(const ensemble::Communicator& world, const std::string& stage, const VprOptions& options) {
-  const fs::path config_file = options.config.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(options.config);
-  std::optional<fs::path> data_root;
-  if (!options.data_root.empty()) data_root = options.data_root;
-  ensemble::ProtocolConfig config = ensemble::load_protocol_config(config_file, data_root);
-  if (options.threads >= 0) config.threads = static_cast<unsigned>(options.threads);
+  const fs::path config_file = config_path(options.config);
+  ensemble::ProtocolConfig config = load_command_config(config_file, options.data_root, options.threads);
   // Ranks sharing a machine share its cores, unless told otherwise.
   if (options.threads < 0 && config.threads == 0 && world.size() > 1)
     config.threads = std::max(1u, std::thread::hardware_concurrency() / unsigned(ensemble::processes_on_this_node()));
@@ -58,25 +50,15 @@ void run_stage_on(const ensemble::Communicator& world, const std::string& stage,
   if (world.size() > 1)
     spdlog::info("{} ranks, {} threads each ({})", world.size(), config.threads == 0 ? std::thread::hardware_concurrency() : config.threads,
                  "the progress bar shows rank 0's experts");
-  auto bar = std::make_shared<ProgressBar>(!options.no_progress && world.is_root());
-  // Progress is reported after every presentation: the place to stop when asked to.
-  ensemble::VprPipeline pipeline(config, out, [bar](const std::string& s, std::size_t done, std::size_t total) {
-    throw_if_interrupted();
-    bar->update(s, done, total);
-  }, options.experts, world);
-  const InterruptHandler interrupts;
-  try {
+  InterruptibleRun interruptible(!options.no_progress && world.is_root(), out);
+  ensemble::VprPipeline pipeline(config, out, interruptible.progress(), options.experts, world);
+  interruptible.run([&] {
     if (stage == "run") pipeline.run();
     if (stage == "train") pipeline.train();
     if (stage == "record") pipeline.record();
     if (stage == "calibrate") pipeline.calibrate();
     if (stage == "evaluate") pipeline.evaluate();
-  } catch (const Interrupted&) {
-    bar->finish();
-    throw Interrupted(fmt::format("interrupted; what was finished is kept in {}: run the same command again to resume",
-                                  out.string()));
-  }
-  bar->finish();
+  });
   if (world.is_root() && (stage == "run" || stage == "evaluate")) {
     std::cout << ensemble::comparison_table(pipeline.results());
     std::cout << fmt::format("theta_h = {} (chosen on the calibration block); results in {}\n", pipeline.theta_h(),
