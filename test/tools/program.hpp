@@ -1,6 +1,8 @@
 #pragma once
-// Running the built neuroshard program from a test: in the foreground to completion, or in the
-// background to be signalled. Its stdout and stderr go to files, read back when it has ended.
+// What the tests of the built neuroshard program share: running it, in the foreground to
+// completion or in the background to be signalled (its stdout and stderr go to files, read back
+// when it has ended); the configuration of a small Corridor protocol; and a results file without
+// what differs from run to run.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -10,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -121,6 +125,61 @@ class Program {
 
 inline Finished run_program(const std::vector<std::string>& args, const std::filesystem::path& logs) {
   return Program(args, logs).wait();
+}
+
+// A small protocol on the first Corridor places: calibration places [0, 4), test places
+// [4, test_end), one expert per block of places.
+struct CorridorConfig {
+  std::string protocol;
+  int seed = 0;
+  std::filesystem::path root = std::filesystem::path(NEUROSHARD_SHARED_DATA) / "corridor";  // holds ref/ and query/
+  int test_end = 12;
+  int block_size = 4;
+  int excitatory = 80;
+  int epochs = 5;
+  int assignment_epochs = 2;
+  std::optional<int> initial_rest_ms{};  // the protocol's default when not given
+  std::vector<int> theta_h_grid{0, 2, 4};
+
+  // The configuration file's text (TOML). Tests edit it by replacing its lines, so its layout is
+  // part of what they rely on: seed on line 2, one setting per line.
+  std::string text() const {
+    std::ostringstream toml;
+    toml << "protocol = \"" << protocol << "\"\n"
+         << "seed = " << seed << "\n"
+         << "[data]\n"
+         << "root = \"" << root.string() << "\"\n"
+         << R"(reference = { folder = "ref", pattern = "*.jpg" })" << "\n"
+         << R"(query = { folder = "query", pattern = "*.jpg" })" << "\n"
+         << "[places]\n"
+         << "calibration = [0, 4]\n"
+         << "test = [4, " << test_end << "]\n"
+         << "block_size = " << block_size << "\n"
+         << "[ground_truth]\n"
+         << "tolerance = 1\n"
+         << "[network]\n"
+         << "excitatory = " << excitatory << "\n"
+         << "[training]\n"
+         << "epochs = " << epochs << "\n"
+         << "assignment_epochs = " << assignment_epochs << "\n";
+    if (initial_rest_ms) toml << "initial_rest_ms = " << *initial_rest_ms << "\n";
+    toml << "[regularisation]\n"
+         << "theta_h_grid = [";
+    for (std::size_t i = 0; i < theta_h_grid.size(); ++i) toml << (i > 0 ? ", " : "") << theta_h_grid[i];
+    toml << "]\n"
+         << "[evaluation]\n"
+         << "sequence_lengths = [2]\n";
+    return toml.str();
+  }
+};
+
+// A results file (results.json, results_fixed.json) without what differs between two runs of
+// the same protocol: the stage times, and the checksum that covers them too.
+inline nlohmann::json results_without_timings(const std::filesystem::path& results_file) {
+  nlohmann::json document = nlohmann::json::parse(read_text(results_file));
+  for (nlohmann::json& entry : document.at("results")) entry.erase("stage_seconds");
+  document.erase("checksum");
+  return document;
 }
 
 }  // namespace neuroshard::testing

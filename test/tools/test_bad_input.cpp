@@ -29,29 +29,17 @@ std::string image_name(int place) { return fmt::format("{:07d}.jpg", place); }
 
 // 12 Corridor places (reference and query), 4 calibration places and 6 test places, tiny experts.
 std::string config_text(const fs::path& root) {
-  return R"(protocol = "bad-input"
-seed = 5
-[data]
-root = ")" + root.string() + R"("
-reference = { folder = "ref", pattern = "*.jpg" }
-query = { folder = "query", pattern = "*.jpg" }
-[places]
-calibration = [0, 4]
-test = [4, 10]
-block_size = 3
-[ground_truth]
-tolerance = 1
-[network]
-excitatory = 12
-[training]
-epochs = 2
-assignment_epochs = 1
-initial_rest_ms = 50
-[regularisation]
-theta_h_grid = [0, 2]
-[evaluation]
-sequence_lengths = [2]
-)";
+  return CorridorConfig{.protocol = "bad-input",
+                        .seed = 5,
+                        .root = root,
+                        .test_end = 10,
+                        .block_size = 3,
+                        .excitatory = 12,
+                        .epochs = 2,
+                        .assignment_epochs = 1,
+                        .initial_rest_ms = 50,
+                        .theta_h_grid = {0, 2}}
+      .text();
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {

@@ -20,37 +20,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Two test experts of 80 neurons, 5 epochs: the whole protocol in about a second.
-std::string config_text() {
-  return R"(protocol = "hardware"
-seed = 4
-[data]
-root = ")" + std::string(NEUROSHARD_SHARED_DATA) + R"("
-reference = { folder = "corridor/ref", pattern = "*.jpg" }
-query = { folder = "corridor/query", pattern = "*.jpg" }
-[places]
-calibration = [0, 4]
-test = [4, 12]
-block_size = 4
-[ground_truth]
-tolerance = 1
-[network]
-excitatory = 80
-[training]
-epochs = 5
-assignment_epochs = 2
-[regularisation]
-theta_h_grid = [0, 2, 4]
-[evaluation]
-sequence_lengths = [2]
-)";
-}
-
-json without_timings(const fs::path& results_file) {
-  json document = json::parse(read_text(results_file));
-  for (json& entry : document.at("results")) entry.erase("stage_seconds");
-  document.erase("checksum");
-  return document;
-}
+std::string config_text() { return CorridorConfig{.protocol = "hardware", .seed = 4}.text(); }
 
 class HwCommand : public ::testing::Test {
  protected:
@@ -128,22 +98,22 @@ TEST_F(HwCommand, RunAgainReusesTheKeptAnswersAndAgrees) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
   const fs::path kept = out() / "counts" / "hw-fixed_current-0001.nsc";
   const auto written = fs::last_write_time(kept);
-  const json before = without_timings(out() / "results_fixed.json");
+  const json before = results_without_timings(out() / "results_fixed.json");
   const Finished again = run_program(compare_arguments(out(), "2"), suite_ / "logs-again");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(fs::last_write_time(kept), written) << "the kept answers were computed again";
-  EXPECT_EQ(without_timings(out() / "results_fixed.json"), before);
+  EXPECT_EQ(results_without_timings(out() / "results_fixed.json"), before);
 }
 
 TEST_F(HwCommand, TheSameAnswersForOneThreadAsForTwo) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
-  const json two = without_timings(out() / "results_fixed.json");
+  const json two = results_without_timings(out() / "results_fixed.json");
   const std::string two_comparison = read_text(out() / "hardware_comparison.json");
   for (const auto& entry : fs::directory_iterator(out() / "counts"))
     if (entry.path().filename().string().starts_with("hw-")) fs::remove(entry.path());
   const Finished one = run_program(compare_arguments(out(), "1"), suite_ / "logs-one-thread");
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  EXPECT_EQ(without_timings(out() / "results_fixed.json"), two);
+  EXPECT_EQ(results_without_timings(out() / "results_fixed.json"), two);
   EXPECT_EQ(read_text(out() / "hardware_comparison.json"), two_comparison);
 }
 

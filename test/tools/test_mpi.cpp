@@ -49,18 +49,10 @@ Finished run_ranks(int ranks, const std::string& stage, const fs::path& out) {
 
 fs::path expert_file(const fs::path& out, int block) { return out / "experts" / fmt::format("expert-{:04d}.nsx", block); }
 
-// results.json without what may differ between runs: the stage times and the checksum over them.
-json result_numbers(const fs::path& out) {
-  json document = json::parse(read_text(out / "results.json"));
-  for (json& entry : document.at("results")) entry.erase("stage_seconds");
-  document.erase("checksum");
-  return document;
-}
-
 // Everything a run leaves that does not depend on time must equal the reference's.
 void expect_same_as_reference(const fs::path& out) {
   ASSERT_TRUE(fs::exists(out / "results.json"));
-  EXPECT_EQ(result_numbers(out), result_numbers(kReference));
+  EXPECT_EQ(results_without_timings(out / "results.json"), results_without_timings(kReference / "results.json"));
   EXPECT_EQ(read_text(out / "predictions.csv"), read_text(kReference / "predictions.csv"));
   EXPECT_EQ(json::parse(read_text(out / "diagnostics.json")), json::parse(read_text(kReference / "diagnostics.json")));
   EXPECT_EQ(json::parse(read_text(out / "calibration.json")), json::parse(read_text(kReference / "calibration.json")));
@@ -92,7 +84,7 @@ TEST(Mpi, Reference) {
   ASSERT_EQ(single.exit_code, 0) << single.err;
   // The comparison is only worth something when scores tie: check the protocol still makes ties.
   std::size_t ties = 0;
-  const json numbers = result_numbers(kReference);
+  const json numbers = results_without_timings(kReference / "results.json");
   for (const json& entry : numbers.at("results")) ties += entry.at("ties").get<std::size_t>();
   EXPECT_GT(ties, 0u);
 }

@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,34 +20,10 @@ namespace neuroshard::testing {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 // Three test experts of 80 neurons, 5 epochs each: long enough (most of a second per expert)
 // to be caught in the middle of training.
-std::string config_text() {
-  return R"(protocol = "resume"
-seed = 9
-[data]
-root = ")" + std::string(NEUROSHARD_SHARED_DATA) + R"("
-reference = { folder = "corridor/ref", pattern = "*.jpg" }
-query = { folder = "corridor/query", pattern = "*.jpg" }
-[places]
-calibration = [0, 4]
-test = [4, 12]
-block_size = 4
-[ground_truth]
-tolerance = 1
-[network]
-excitatory = 80
-[training]
-epochs = 5
-assignment_epochs = 2
-[regularisation]
-theta_h_grid = [0, 2, 4]
-[evaluation]
-sequence_lengths = [2]
-)";
-}
+std::string config_text() { return CorridorConfig{.protocol = "resume", .seed = 9}.text(); }
 
 constexpr int kExperts = 3;
 
@@ -68,13 +43,6 @@ std::vector<fs::path> temporary_files(const fs::path& folder) {
   for (const auto& entry : fs::recursive_directory_iterator(folder))
     if (entry.path().extension() == ".tmp") found.push_back(entry.path());
   return found;
-}
-
-json result_numbers(const fs::path& out) {
-  json document = json::parse(read_text(out / "results.json"));
-  for (json& entry : document.at("results")) entry.erase("stage_seconds");
-  document.erase("checksum");  // covers the seconds too
-  return document;
 }
 
 class Resume : public ::testing::Test {
@@ -114,7 +82,8 @@ class Resume : public ::testing::Test {
     for (int block = 0; block < kExperts; ++block)
       EXPECT_EQ(read_text(expert_file(out, block)), read_text(expert_file(suite_ / "uninterrupted", block)))
           << "expert " << block;
-    EXPECT_EQ(result_numbers(out), result_numbers(suite_ / "uninterrupted"));
+    EXPECT_EQ(results_without_timings(out / "results.json"),
+              results_without_timings(suite_ / "uninterrupted" / "results.json"));
     EXPECT_TRUE(temporary_files(out).empty());
   }
 
