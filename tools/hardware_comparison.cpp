@@ -14,6 +14,7 @@
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
 #include "neuroshard/ensemble/responses.hpp"
+#include "neuroshard/ensemble/stable_hash.hpp"
 #include "neuroshard/hw/presentation.hpp"
 
 namespace neuroshard::tools {
@@ -22,14 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using ensemble::SpikeCounts;
-
-std::uint64_t fnv(std::uint64_t h, std::span<const std::uint8_t> bytes) {
-  for (std::uint8_t b : bytes) h = (h ^ b) * 0x100000001b3ull;
-  return h;
-}
-std::uint64_t fnv(std::uint64_t h, std::string_view text) {
-  return fnv(h, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
-}
 
 std::string method_name(hw::Backend backend) {
   std::string name = std::string("ensemble-snn-") + hw::backend_name(backend);
@@ -44,10 +37,11 @@ std::uint64_t answers_hash(const ensemble::ProtocolConfig& config, const ensembl
   const std::string what = fmt::format("{} {} {} {} {}", config.expert.hash(), config.seed, expert.block,
                                        expert.first_place, hw::backend_name(backend));
   // The float reference model does not depend on the chip: its answers serve every profile.
-  if (backend == hw::Backend::FloatConductance) return fnv(queries_hash, what);
+  if (backend == hw::Backend::FloatConductance) return ensemble::stable_hash(what, queries_hash);
   const auto& q = options.quantiser;
-  return fnv(queries_hash, fmt::format("{} {} {} {} {} {}", what, profile.name, q.weight_bits, int(q.rounding),
-                                       int(q.thresholds), options.mapping.hw_dt_ms));
+  return ensemble::stable_hash(fmt::format("{} {} {} {} {} {}", what, profile.name, q.weight_bits, int(q.rounding),
+                                           int(q.thresholds), options.mapping.hw_dt_ms),
+                               queries_hash);
 }
 
 SpikeCounts to_counts(const std::vector<std::vector<std::uint32_t>>& per_presentation, std::size_t neurons) {
@@ -111,10 +105,10 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
                                 hw::compile(networks, profile, compile_options), {}};
 
   std::vector<std::vector<float>> rates;
-  std::uint64_t queries_hash = 0xcbf29ce484222325ull;
+  std::uint64_t queries_hash = ensemble::kStableHashStart;
   for (const auto& image : set.queries) {
     rates.push_back(ensemble::rates_hz(image, config.expert.intensity));
-    queries_hash = fnv(queries_hash, image);
+    queries_hash = ensemble::stable_hash(image, queries_hash);
   }
   const hw::PresentationSchedule schedule{config.expert.initial_rest_ms, config.expert.stimulus_ms, config.expert.rest_ms};
 

@@ -19,6 +19,7 @@
 #include "neuroshard/ensemble/metrics.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/sad.hpp"
+#include "neuroshard/ensemble/stable_hash.hpp"
 #include "neuroshard/ensemble/training.hpp"
 #include "neuroshard/ensemble/traverse.hpp"
 
@@ -49,14 +50,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::uint64_t fnv(std::uint64_t h, std::string_view text) {
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
 }
 
 Traverse open_traverse(const TraverseSpec& spec, const fs::path& root) {
@@ -255,10 +248,10 @@ fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
   return out_ / "counts" / fmt::format("{}-{:04d}.nsc", pass, b.index);
 }
 std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
-  std::uint64_t h = fnv(0xcbf29ce484222325ull, fmt::format("{} {} {} {} {} {}", config_.expert.hash(), config_.seed, b.index,
-                                                         b.places.first, b.places.last, pass));
+  std::uint64_t h = stable_hash(fmt::format("{} {} {} {} {} {}", config_.expert.hash(), config_.seed, b.index,
+                                            b.places.first, b.places.last, pass));
   const PlaceRange& range = block_set(b);
-  for (std::size_t p = range.first; p < range.last; ++p) h = fnv(h, data_->names[p]);
+  for (std::size_t p = range.first; p < range.last; ++p) h = stable_hash(data_->names[p], h);
   return h;
 }
 
