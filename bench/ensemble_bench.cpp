@@ -4,6 +4,8 @@
 //   ExpertTestPresentation   the same expert, trained on that image, shown it with learning off
 //   EnsembleQuery            one winter query through every expert of the test block (learning
 //                            off, experts shared among --threads workers) and the fusion
+//   EnsembleQueryMeanDrive   the same in the mean-drive query mode (expected input drive instead
+//                            of input spikes, the configuration's query dt and schedule)
 //   RecordPass               respond() over consecutive reference places, per presentation
 //   Sad                      the SAD baseline over the whole test block (queries x references)
 // A synaptic event is one input spike reaching one excitatory neuron (the dense plastic
@@ -151,8 +153,11 @@ std::uint64_t total_spikes(std::span<const std::uint32_t> counts) {
   return std::accumulate(counts.begin(), counts.end(), std::uint64_t{0});
 }
 
-// Neurons (inputs included) times time steps of one presentation.
+// Neurons (inputs included) times time steps of one presentation. A mean-drive presentation
+// advances the excitatory and inhibitory neurons only, on the query's step, and has no rest.
 double neuron_steps_per_presentation(const ExpertConfig& c) {
+  if (c.query.mode == QueryMode::MeanDrive)
+    return static_cast<double>(2 * c.excitatory) * std::round(c.query.stimulus_ms / c.query.dt_ms);
   const double steps = std::round((c.stimulus_ms + c.rest_ms) / c.dt_ms);
   return static_cast<double>(c.inputs + 2 * c.excitatory) * steps;
 }
@@ -228,9 +233,10 @@ void BM_ExpertTestPresentation(benchmark::State& state) {
   report(state, time_presentations(state, network, false), c);
 }
 
-void BM_EnsembleQuery(benchmark::State& state) {
+void BM_EnsembleQuery(benchmark::State& state, QueryMode mode) {
   const ProtocolConfig& pc = setup->places.config;
-  const ExpertConfig& c = pc.expert;
+  ExpertConfig c = pc.expert;  // the networks keep a reference: it outlives them
+  c.query.mode = mode;
   const unsigned threads = setup->options.threads;
   const std::size_t n = setup->test_experts.size();
   std::vector<ExpertModel> models(n);
@@ -387,14 +393,19 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("threads", std::to_string(o.threads));
   benchmark::AddCustomContext("presentation_ms_of_network",
                               fmt::format("{} + {}", pc.expert.stimulus_ms, pc.expert.rest_ms));
+  benchmark::AddCustomContext("mean_drive_presentation_ms_of_network",
+                              fmt::format("{} at dt {} ms", pc.expert.query.stimulus_ms, pc.expert.query.dt_ms));
 
   const auto presentations = static_cast<benchmark::IterationCount>(o.presentations);
   benchmark::RegisterBenchmark("ExpertTrainPresentation", BM_ExpertTrainPresentation)
       ->Iterations(presentations)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("ExpertTestPresentation", BM_ExpertTestPresentation)
       ->Iterations(presentations)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("EnsembleQuery", BM_EnsembleQuery)
+  benchmark::RegisterBenchmark("EnsembleQuery", BM_EnsembleQuery, QueryMode::Exact)
       ->Iterations(static_cast<benchmark::IterationCount>(o.queries))->Unit(benchmark::kMillisecond)->UseRealTime();
+  // Each mean-drive query is cheap: more of them, for a stable figure.
+  benchmark::RegisterBenchmark("EnsembleQueryMeanDrive", BM_EnsembleQuery, QueryMode::MeanDrive)
+      ->Iterations(static_cast<benchmark::IterationCount>(20 * o.queries))->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("RecordPass", BM_RecordPass)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("Sad", BM_Sad)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();

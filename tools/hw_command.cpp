@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
@@ -77,6 +78,12 @@ void run_compile(const HwOptions& options) {
 
 void run_compare(const HwOptions& options) {
   const ensemble::ProtocolConfig config = protocol_config(options);
+  // Both backends are driven by the same input spikes: a query mode without them cannot be compared.
+  if (config.expert.query.mode != ensemble::QueryMode::Exact)
+    ensemble::fail_data("{}: variants.query_mode is '{}'; hw compare drives both backends with the same input spikes "
+                        "and needs 'exact'",
+                        config.file.empty() ? "the built-in configuration" : config.file.string(),
+                        ensemble::to_string(config.expert.query.mode));
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
   InterruptibleRun interruptible(!options.no_progress, out);

@@ -27,53 +27,94 @@ ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::
   return model;
 }
 
+namespace {
+bool uses_mean_drive(const ExpertConfig& config, Pass pass) {
+  return pass != Pass::Train && config.query.mode == QueryMode::MeanDrive;
+}
+}  // namespace
+
 ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass)
     : config_(config),
-      partition_(std::make_unique<Partition>(PartitionConfig{.dt_ms = config.dt_ms,
-                                                             .seed = model.seed,
-                                                             .key = model.block * 8 + static_cast<std::uint64_t>(pass),
-                                                             .max_delay_ms = config.max_delay_ms + 1.0})) {
+      stimulus_ms_(uses_mean_drive(config, pass) ? config.query.stimulus_ms : config.stimulus_ms),
+      rest_ms_(uses_mean_drive(config, pass) ? 0.0 : config.rest_ms),
+      partition_(std::make_unique<Partition>(
+          PartitionConfig{.dt_ms = uses_mean_drive(config, pass) ? config.query.dt_ms : config.dt_ms,
+                          .seed = model.seed,
+                          .key = model.block * 8 + static_cast<std::uint64_t>(pass),
+                          .max_delay_ms = config.max_delay_ms + 1.0})) {
   if (model.weights.rows() != Eigen::Index(config.inputs) || model.weights.cols() != Eigen::Index(config.excitatory))
     fail_parameter("expert {}: weights are {}x{}, the configuration expects {}x{}", model.block, model.weights.rows(),
                    model.weights.cols(), config.inputs, config.excitatory);
   if (model.theta_mv.size() != config.excitatory)
     fail_parameter("expert {}: {} theta values, the configuration expects {}", model.block, model.theta_mv.size(),
                    config.excitatory);
-  input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
+  if (uses_mean_drive(config, pass))
+    drive_ = &partition_->add_population<models::RateSource>("input", config.inputs);
+  else
+    input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
   exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory, config.exc);
-  auto& inh = partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
-  plastic_ = &partition_->connect(*input_, *exc_, "ge", models::Dense{model.weights, model.delays_ms},
-                                  models::TraceStdp{config.stdp});
+  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
+  auto& inh = *inh_;
+  if (drive_)
+    partition_->connect(*drive_, *exc_, "ge", models::ExpectedDrive{model.weights});
+  else
+    plastic_ = &partition_->connect(*input_, *exc_, "ge", models::Dense{model.weights, model.delays_ms},
+                                    models::TraceStdp{config.stdp});
   partition_->connect(*exc_, inh, "ge", models::OneToOne{config.w_exc_to_inh});
   partition_->connect(inh, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
   counts_ = &partition_->monitor_spike_counts(*exc_);
   for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
   rates_.resize(config.inputs);
   rest(config.initial_rest_ms, pass == Pass::Train);
+  if (drive_) {
+    settled_exc_ = exc_->state();
+    settled_inh_ = inh_->state();
+  }
+}
+
+MatrixProjection<models::TraceStdp>& ExpertNetwork::plastic() const {
+  if (!plastic_) fail_parameter("expert network: a mean-drive network has no plastic input synapses (it cannot learn)");
+  return *plastic_;
+}
+
+void ExpertNetwork::set_input_rates(std::span<const float> rates) {
+  if (drive_)
+    drive_->state().set_rates(rates);
+  else
+    input_->state().set_rates(rates);
 }
 
 void ExpertNetwork::rest(double duration_ms, bool learning) {
+  if (learning) plastic();
   partition_->set_learning(learning);
-  input_->state().set_all(0.f);
+  if (drive_)
+    drive_->state().set_all(0.f);
+  else
+    input_->state().set_all(0.f);
   partition_->run(duration_ms);
 }
 
 std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, bool learning) {
-  partition_->set_learning(learning);
   if (learning) normalise_weights();
+  partition_->set_learning(learning);
   for (std::size_t i = 0; i < rates_.size(); ++i) rates_[i] = static_cast<float>(image[i] / config_.intensity);
   counts_->restart();
-  input_->state().set_rates(rates_);
-  partition_->run(config_.stimulus_ms);
-  input_->state().set_all(0.f);
-  partition_->run(config_.rest_ms);
+  if (drive_) {
+    // Connections inside the expert have no delay, so no spike of an earlier presentation is
+    // still in flight: restoring the neurons restores the whole network.
+    exc_->state() = settled_exc_;
+    inh_->state() = settled_inh_;
+  }
+  set_input_rates(rates_);
+  partition_->run(stimulus_ms_);
+  if (rest_ms_ > 0) rest(rest_ms_, learning);
   return counts_->counts();
 }
 
-void ExpertNetwork::normalise_weights() { models::normalise_incoming(plastic_->matrix(), config_.normalisation_total); }
+void ExpertNetwork::normalise_weights() { models::normalise_incoming(plastic().matrix(), config_.normalisation_total); }
 
 Eigen::MatrixXf ExpertNetwork::weights() const {
-  const SynapseMatrix& m = plastic_->matrix();
+  const SynapseMatrix& m = plastic().matrix();
   Eigen::MatrixXf w(static_cast<Eigen::Index>(m.sources()), static_cast<Eigen::Index>(m.targets()));
   const auto values = m.weights();
   for (std::uint32_t k = 0; k < m.size(); ++k) w(m.source(k), m.target(k)) = values[k];

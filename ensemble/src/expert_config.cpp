@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "neuroshard/ensemble/stable_hash.hpp"
+
 namespace neuroshard::ensemble {
 
 std::string_view to_string(ThetaAtTest value) { return value == ThetaAtTest::Learned ? "learned" : "mean"; }
+std::string_view to_string(QueryMode value) { return value == QueryMode::Exact ? "exact" : "mean-drive"; }
 
 std::string ExpertConfig::describe_training() const {
   const auto& e = exc;
@@ -27,23 +30,19 @@ std::string ExpertConfig::describe_training() const {
 }
 
 std::string ExpertConfig::describe() const {
-  return fmt::format("{} renormalise_after_training={} theta_at_test={}", describe_training(),
-                     renormalise_after_training, to_string(theta_at_test));
+  std::string text = fmt::format("{} renormalise_after_training={} theta_at_test={}", describe_training(),
+                                 renormalise_after_training, to_string(theta_at_test));
+  // Only a non-default query mode is spelled out, so that exact-mode hashes (stored with recorded
+  // spike counts) are those of configurations written before the mode existed.
+  if (query.mode != QueryMode::Exact)
+    text += fmt::format(" query_mode={} query_dt_ms={} query_stimulus_ms={}", to_string(query.mode), query.dt_ms,
+                        query.stimulus_ms);
+  return text;
 }
 
-namespace {
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-}  // namespace
 
-std::uint64_t ExpertConfig::training_hash() const { return fnv1a(describe_training()); }
+std::uint64_t ExpertConfig::training_hash() const { return stable_hash(describe_training()); }
 
-std::uint64_t ExpertConfig::hash() const { return fnv1a(describe()); }
+std::uint64_t ExpertConfig::hash() const { return stable_hash(describe()); }
 
 }  // namespace neuroshard::ensemble

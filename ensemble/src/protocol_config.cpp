@@ -205,6 +205,15 @@ void read_variants(Table t, ExpertConfig& e) {
     e.theta_at_test = ThetaAtTest::Mean;
   else
     t.fail_field("theta_at_test", fmt::format("is '{}', expected 'learned' or 'mean'", theta));
+  const auto mode = t.get<std::string>("query_mode", "exact");
+  if (mode == "exact")
+    e.query.mode = QueryMode::Exact;
+  else if (mode == "mean-drive")
+    e.query.mode = QueryMode::MeanDrive;
+  else
+    t.fail_field("query_mode", fmt::format("is '{}', expected 'exact' or 'mean-drive'", mode));
+  e.query.dt_ms = t.number("query_dt_ms", e.query.dt_ms, 0.0, 10.0, true);
+  e.query.stimulus_ms = t.number("query_stimulus_ms", e.query.stimulus_ms, 0.0, 1e6, true);
   t.finish();
 }
 

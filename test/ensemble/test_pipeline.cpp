@@ -187,6 +187,28 @@ TEST_F(Pipeline, ASecondRunResumesWithoutRetrainingAndGivesTheSameNumbers) {
   EXPECT_EQ(again.theta_h(), first_theta_h_);
 }
 
+TEST_F(Pipeline, TheMeanDriveQueryModeAnswersWithTheSameTrainedExperts) {
+  // A variant's own output folder, answering with the experts of the first run.
+  const fs::path out = root_ / "mean-drive", experts = copy_of_first("mean-drive-source") / "experts";
+  fs::remove_all(out);
+  const auto experts_before = files_in(experts);
+  ProtocolConfig config = tiny_config();
+  config.expert.query.mode = QueryMode::MeanDrive;
+  std::size_t train_total = 99;
+  VprPipeline mean_drive(config, out, [&](const std::string& stage, std::size_t, std::size_t total) {
+    if (stage == "train") train_total = total;
+  }, experts);
+  mean_drive.run();
+  EXPECT_EQ(train_total, 0u);  // training does not depend on the query mode
+  EXPECT_EQ(files_in(experts), experts_before);
+  // Its own spike counts, keyed with the mode: the exact mode's counts refuse to serve it.
+  EXPECT_NE(read(out / "counts" / "record-0002.nsc"), read(root_ / "first" / "counts" / "record-0002.nsc"));
+  const json exact = result_numbers(root_ / "first"), fast = result_numbers(out);
+  ASSERT_EQ(fast.at("results").size(), exact.at("results").size());
+  EXPECT_EQ(fast.at("results")[0], exact.at("results")[0]);  // SAD: the same input
+  EXPECT_NO_THROW(check_results_file(out / "results.json"));
+}
+
 TEST_F(Pipeline, ALostExpertIsRetrainedAloneToTheSameModel) {
   const fs::path out = copy_of_first("lost");
   const std::string lost = read(out / "experts" / "expert-0002.nsx");

@@ -148,11 +148,21 @@ TEST(ProtocolConfig, ReadsEveryField) {
   EXPECT_EQ(e.normalisation_total, 70.0);
   EXPECT_TRUE(e.renormalise_after_training);
   EXPECT_EQ(e.theta_at_test, ThetaAtTest::Mean);
+  EXPECT_EQ(e.query.mode, QueryMode::Exact);  // the default
   EXPECT_EQ(c.theta_h_grid, (std::vector<std::uint32_t>{0, 3, 9}));
   EXPECT_EQ(c.fusion, FusionRule::InverseActivity);
   EXPECT_EQ(c.sequence_lengths, (std::vector<int>{2, 5}));
   EXPECT_FALSE(c.sad);
   EXPECT_TRUE(c.single_snn);
+}
+
+TEST(ProtocolConfig, ReadsTheMeanDriveQueryMode) {
+  const ProtocolConfig c = parse(edited(kFull, "theta_at_test = \"mean\"",
+                                        "query_mode = \"mean-drive\"\nquery_dt_ms = 0.25\nquery_stimulus_ms = 150"));
+  EXPECT_EQ(c.expert.query.mode, QueryMode::MeanDrive);
+  EXPECT_EQ(c.expert.query.dt_ms, 0.25);
+  EXPECT_EQ(c.expert.query.stimulus_ms, 150.0);
+  EXPECT_EQ(c.expert.theta_at_test, ThetaAtTest::Learned);
 }
 
 TEST(ProtocolConfig, OptionalTablesKeepTheReferenceDefaults) {
@@ -339,6 +349,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "expected a number"},
         Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"median\"", "variants.theta_at_test",
                 "is 'median', expected 'learned' or 'mean'"},
+        Mistake{"theta_at_test = \"mean\"", "query_mode = \"fast\"", "variants.query_mode",
+                "is 'fast', expected 'exact' or 'mean-drive'"},
+        Mistake{"theta_at_test = \"mean\"", "query_dt_ms = 0", "variants.query_dt_ms", "expected a value in (0, 10]"},
+        Mistake{"theta_at_test = \"mean\"", "query_stimulus_ms = -5", "variants.query_stimulus_ms",
+                "expected a value in (0, "},
         Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, -3]", "regularisation.theta_h_grid",
                 "holds -3, expected integers in [0, "},
         Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = []", "regularisation.theta_h_grid",

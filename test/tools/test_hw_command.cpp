@@ -167,5 +167,16 @@ TEST_F(HwCommand, ExpertsOfAnotherConfigurationAreRefused) {
   EXPECT_NE(f.message_lines()[0].find("expert-0000.nsx"), std::string::npos) << f.err;
 }
 
+TEST_F(HwCommand, TheMeanDriveQueryModeIsRefusedInOneLine) {
+  std::ofstream(suite_ / "mean-drive.toml") << config_text() << "[variants]\nquery_mode = \"mean-drive\"\n";
+  const Finished f = run_program({"hw", "compare", "--config", (suite_ / "mean-drive.toml").string(), "--out",
+                                  (suite_ / "never").string(), "--no-progress"},
+                                 suite_ / "logs-mean-drive");
+  EXPECT_EQ(f.exit_code, 1);
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("variants.query_mode is 'mean-drive'"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(suite_ / "never" / "results_fixed.json"));
+}
+
 }  // namespace
 }  // namespace neuroshard::testing

@@ -41,12 +41,15 @@ enum class Pass : std::uint64_t { Train = 1, Record = 2, Query = 3 };
 
 class ExpertNetwork {
  public:
-  // A fresh network (initial membrane state) with the model's weights and theta.
+  // A fresh network (initial membrane state) with the model's weights and theta. Training is
+  // always exact; record and query passes follow config.query (QueryMode::MeanDrive: the input
+  // is the expected drive of the rates, on the query's own dt; every presentation starts from
+  // the state settled after the initial rest and has no rest of its own; it cannot learn).
   ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass);
 
   // One presentation: with learning, the input weights are first normalised; the image drives
-  // the inputs for stimulus_ms, then rest_ms of silence. Returns the excitatory spike counts of
-  // the whole presentation (stimulus and the rest after it).
+  // the inputs for the stimulus time, then the rest time of silence. Returns the excitatory spike
+  // counts of the whole presentation (stimulus and the rest after it).
   std::span<const std::uint32_t> present(const PlaceImage& image, bool learning);
   void rest(double duration_ms, bool learning);
 
@@ -55,15 +58,25 @@ class ExpertNetwork {
   std::vector<float> theta_mv() const;
   void normalise_weights();
 
-  std::uint64_t synaptic_events() const { return plastic_->events(); }
+  // Input spikes that reached an excitatory neuron (none in QueryMode::MeanDrive).
+  std::uint64_t synaptic_events() const { return plastic_ ? plastic_->events() : 0; }
   const Partition& partition() const { return *partition_; }
+  bool mean_drive() const { return drive_ != nullptr; }
 
  private:
+  void set_input_rates(std::span<const float> rates);
+  MatrixProjection<models::TraceStdp>& plastic() const;
+
   const ExpertConfig& config_;
+  double stimulus_ms_, rest_ms_;  // of one presentation
   std::unique_ptr<Partition> partition_;
-  Population<models::PoissonSource>* input_;
+  Population<models::PoissonSource>* input_ = nullptr;   // exact mode
+  Population<models::RateSource>* drive_ = nullptr;      // mean-drive mode
   Population<models::LifCondAdaptive>* exc_;
-  MatrixProjection<models::TraceStdp>* plastic_;
+  Population<models::LifCond>* inh_;
+  MatrixProjection<models::TraceStdp>* plastic_ = nullptr;  // exact mode
+  models::LifCondAdaptive::State settled_exc_;              // mean-drive mode: where each presentation starts
+  models::LifCond::State settled_inh_;
   SpikeCountMonitor* counts_;
   std::vector<float> rates_;
 };

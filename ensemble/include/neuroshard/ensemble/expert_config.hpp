@@ -18,6 +18,22 @@ enum class ThetaAtTest {
   Mean,     // every neuron gets the expert's mean theta (removes the low-theta "hub" neurons)
 };
 
+// How an expert is simulated while it answers (record and query passes; training is always exact).
+enum class QueryMode {
+  Exact,      // the reference: Poisson input spikes through delayed synapses, dt and schedule of training
+  MeanDrive,  // each input's spike train replaced by its expected conductance drive (no input
+              // spikes, no delays), on its own coarser step and shorter schedule
+};
+
+// MeanDrive presentations have no rest: each starts from the state the network settled in after
+// its initial rest, so an answer does not depend on the queries shown before it.
+struct QuerySchedule {
+  QueryMode mode = QueryMode::Exact;
+  // Used by MeanDrive only.
+  double dt_ms = 0.5;
+  double stimulus_ms = 200;
+};
+
 struct ExpertConfig {
   std::size_t inputs = 784;
   std::size_t excitatory = 400;  // and as many inhibitory neurons
@@ -43,6 +59,7 @@ struct ExpertConfig {
   // trained expert before it answers, so the same trained experts serve every variant.
   bool renormalise_after_training = false;  // rescale each neuron's input weights to the total once more
   ThetaAtTest theta_at_test = ThetaAtTest::Learned;
+  QuerySchedule query{};
 
   // Stable hashes (FNV-1a over a canonical text form): of what shapes training (stored in every
   // trained expert), and of everything (stored with recorded spike counts).
@@ -53,5 +70,6 @@ struct ExpertConfig {
 };
 
 std::string_view to_string(ThetaAtTest value);
+std::string_view to_string(QueryMode value);
 
 }  // namespace neuroshard::ensemble

@@ -3,6 +3,7 @@
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/core/simulator.hpp"
 #include "neuroshard/models/connectivity.hpp"
+#include "neuroshard/models/expected_drive.hpp"
 #include "neuroshard/models/lif_cond.hpp"
 #include "neuroshard/models/lif_cond_adaptive.hpp"
 #include "neuroshard/models/lif_curr.hpp"

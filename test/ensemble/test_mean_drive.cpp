@@ -1,0 +1,92 @@
+// The mean-drive query mode: a trained expert answers through the expected input drive, on the
+// query step, each presentation from the same settled state (so an answer does not depend on the
+// queries before it); training stays exact; the mode is part of the configuration's hash but not
+// of the training hash, so the same trained experts serve both modes.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/ensemble/responses.hpp"
+#include "neuroshard/ensemble/training.hpp"
+
+namespace neuroshard::ensemble {
+namespace {
+
+// Two clearly different places: bright left half, bright right half.
+std::vector<PlaceImage> two_places() {
+  std::vector<PlaceImage> images(2, PlaceImage{});
+  for (int r = 0; r < kPlaceSide; ++r)
+    for (int c = 0; c < kPlaceSide; ++c) {
+      images[0][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 255 : 0;
+      images[1][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 0 : 255;
+    }
+  return images;
+}
+
+ExpertConfig small_config(QueryMode mode) {
+  ExpertConfig config;
+  config.excitatory = 8;
+  config.epochs = 3;
+  config.assignment_epochs = 2;
+  config.initial_rest_ms = 50;
+  config.query.mode = mode;
+  return config;
+}
+
+ExpertModel trained(const ExpertConfig& config, const std::vector<PlaceImage>& images) {
+  return train_expert(config, initial_expert(config, 5, 0, 0, 2), PlaceImages{std::span<const PlaceImage>(images)});
+}
+
+TEST(MeanDrive, AnswersDoNotDependOnTheQueriesBefore) {
+  const ExpertConfig config = small_config(QueryMode::MeanDrive);
+  const auto images = two_places();
+  const ExpertModel model = trained(config, images);
+  const std::vector<PlaceImage> second_alone{images[1]};
+  const SpikeCounts both = respond(config, model, images, Pass::Query);
+  const SpikeCounts alone = respond(config, model, second_alone, Pass::Query);
+  EXPECT_EQ(both.row(1), alone.row(0));
+  EXPECT_GT(both.sum(), 0);  // bright images make the expert fire
+  // Deterministic: the same images give the same counts, with no random input.
+  EXPECT_EQ(respond(config, model, images, Pass::Query), both);
+  EXPECT_EQ(respond(config, model, images, Pass::Record), both);
+}
+
+TEST(MeanDrive, SimulatesNoInputSpikeAndCannotLearn) {
+  const ExpertConfig config = small_config(QueryMode::MeanDrive);
+  const auto images = two_places();
+  ExpertNetwork network(config, trained(config, images), Pass::Query);
+  EXPECT_TRUE(network.mean_drive());
+  network.present(images[0], false);
+  EXPECT_EQ(network.synaptic_events(), 0u);
+  try {
+    network.present(images[0], true);
+    FAIL() << "a mean-drive network accepted a learning presentation";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("mean-drive network has no plastic input synapses"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(MeanDrive, TrainingStaysExactAndTrainedExpertsServeBothModes) {
+  const ExpertConfig exact = small_config(QueryMode::Exact);
+  const ExpertConfig mean_drive = small_config(QueryMode::MeanDrive);
+  const auto images = two_places();
+  ExpertNetwork training(mean_drive, initial_expert(mean_drive, 5, 0, 0, 2), Pass::Train);
+  EXPECT_FALSE(training.mean_drive());
+  training.present(images[0], true);
+  EXPECT_GT(training.synaptic_events(), 0u);
+
+  const ExpertModel a = trained(exact, images), b = trained(mean_drive, images);
+  EXPECT_EQ(a.weights, b.weights);
+  EXPECT_EQ(exact.training_hash(), mean_drive.training_hash());
+  EXPECT_NE(exact.hash(), mean_drive.hash());  // recorded spike counts of one mode never serve the other
+  ExpertConfig other_step = mean_drive;
+  other_step.query.dt_ms = 0.25;
+  EXPECT_NE(other_step.hash(), mean_drive.hash());
+  // The exact mode's description is the one written before query modes existed.
+  EXPECT_EQ(exact.describe().find("query"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace neuroshard::ensemble
