@@ -6,6 +6,10 @@
 //                            off, experts shared among --threads workers) and the fusion
 //   EnsembleQueryMeanDrive   the same in the mean-drive query mode (expected input drive instead
 //                            of input spikes, the configuration's query dt and schedule)
+//   EnsembleBatchMeanDrive   a batch of --batch consecutive queries answered as the evaluate stage
+//                            does, expert by expert (each expert's weights stay in the cache for the
+//                            whole batch; mean-drive answers do not depend on query order), then
+//                            fused: the mode's throughput
 //   RecordPass               respond() over consecutive reference places, per presentation
 //   Sad                      the SAD baseline over the whole test block (queries x references)
 // A synaptic event is one input spike reaching one excitatory neuron (the dense plastic
@@ -25,6 +29,7 @@
 //   --ensemble-experts=N   experts in the ensemble query (default: every test block)
 //   --queries=N            timed ensemble queries (default 3, after one untimed)
 //   --record-places=N      places per record pass (default 25)
+//   --batch=N              queries per batch of EnsembleBatchMeanDrive (default 100)
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -64,6 +69,7 @@ struct Options {
   std::size_t ensemble_experts = 0;  // 0: every test block
   std::size_t queries = 3;
   std::size_t record_places = 25;
+  std::size_t batch = 100;
 };
 
 std::size_t parse_count(std::string_view name, std::string_view text) {
@@ -97,10 +103,11 @@ Options parse_options(int argc, char** argv) {
     else if (name == "ensemble-experts") o.ensemble_experts = parse_count(name, value);
     else if (name == "queries") o.queries = parse_count(name, value);
     else if (name == "record-places") o.record_places = parse_count(name, value);
+    else if (name == "batch") o.batch = parse_count(name, value);
     else fail_parameter("unknown option --{}", name);
   }
-  if (o.presentations == 0 || o.queries == 0 || o.record_places == 0)
-    fail_parameter("--presentations, --queries and --record-places must be > 0");
+  if (o.presentations == 0 || o.queries == 0 || o.record_places == 0 || o.batch == 0)
+    fail_parameter("--presentations, --queries, --record-places and --batch must be > 0");
   return o;
 }
 
@@ -295,6 +302,54 @@ void BM_EnsembleQuery(benchmark::State& state, QueryMode mode) {
   state.counters["fusion_ms"] = 1e3 * fusion_s / static_cast<double>(state.iterations());
 }
 
+void BM_EnsembleBatchMeanDrive(benchmark::State& state) {
+  const ProtocolConfig& pc = setup->places.config;
+  ExpertConfig c = pc.expert;  // the networks keep a reference: it outlives them
+  c.query.mode = QueryMode::MeanDrive;
+  const unsigned threads = setup->options.threads;
+  const std::size_t n = setup->test_experts.size(), batch = std::min(setup->options.batch, pc.test.size());
+  std::vector<ExpertModel> models(n);
+  std::vector<std::unique_ptr<ExpertNetwork>> networks(n);
+  parallel_for(n, threads, [&](std::size_t i) {
+    models[i] = test_time_model(c, setup->test_experts[i]);
+    networks[i] = std::make_unique<ExpertNetwork>(c, models[i], Pass::Query);
+  });
+  std::vector<SpikeCounts> counts(n, SpikeCounts::Zero(static_cast<Eigen::Index>(batch), static_cast<Eigen::Index>(c.excitatory)));
+  const std::vector<std::uint32_t> no_activity(c.excitatory, 0);
+  std::vector<ExpertAnswers> answers;
+  for (std::size_t i = 0; i < n; ++i) answers.push_back({&models[i], &counts[i], no_activity});
+  std::vector<std::uint64_t> spikes(n, 0);
+  std::size_t first = 0;  // of the batch, in the test block
+  const Stopwatch clock;
+  for (auto _ : state) {
+    parallel_for(n, threads, [&](std::size_t i) {
+      for (std::size_t q = 0; q < batch; ++q) {
+        const auto answer = networks[i]->present(setup->places.queries[pc.test.first + (first + q) % pc.test.size()], false);
+        spikes[i] += total_spikes(answer);
+        for (std::size_t e = 0; e < answer.size(); ++e)
+          counts[i](static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(e)) =
+              static_cast<std::uint16_t>(std::min<std::uint32_t>(answer[e], std::numeric_limits<std::uint16_t>::max()));
+      }
+    });
+    FusedScores fused = fuse(answers, pc.test.first, pc.test.size(), 0);
+    benchmark::DoNotOptimize(fused.scores.data());
+    first += batch;
+  }
+  Work w;
+  w.wall_s = clock.wall_s();
+  w.cpu_s = clock.cpu_s();
+  w.presentations = static_cast<double>(n * batch * state.iterations());
+  w.exc_spikes = static_cast<double>(std::accumulate(spikes.begin(), spikes.end(), std::uint64_t{0}));
+  report(state, w, c);
+  const double queries = static_cast<double>(batch * state.iterations());
+  state.counters["experts"] = static_cast<double>(n);
+  state.counters["batch"] = static_cast<double>(batch);
+  state.counters["threads"] = threads;
+  state.counters["query_ms"] = 1e3 * w.wall_s / queries;
+  state.counters["query_cpu_ms"] = 1e3 * w.cpu_s / queries;
+  state.counters["queries_per_s"] = queries / w.wall_s;
+}
+
 void BM_RecordPass(benchmark::State& state) {
   // respond() as the record stage calls it: the first test expert, learning off, shown
   // consecutive reference places from the start of the test block (the network is built and
@@ -406,6 +461,8 @@ int main(int argc, char** argv) {
   // Each mean-drive query is cheap: more of them, for a stable figure.
   benchmark::RegisterBenchmark("EnsembleQueryMeanDrive", BM_EnsembleQuery, QueryMode::MeanDrive)
       ->Iterations(static_cast<benchmark::IterationCount>(20 * o.queries))->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("EnsembleBatchMeanDrive", BM_EnsembleBatchMeanDrive)
+      ->Iterations(static_cast<benchmark::IterationCount>(o.queries))->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("RecordPass", BM_RecordPass)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("Sad", BM_Sad)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();

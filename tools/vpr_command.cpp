@@ -29,6 +29,7 @@ struct VprOptions {
   std::string data_root;
   std::string experts;
   int threads = -1;
+  std::string query_mode;  // "" keeps the configuration's
   bool no_progress = false;
 };
 
@@ -41,6 +42,8 @@ std::string one_line(std::string text) {
 void run_stage_on(const ensemble::Communicator& world, const std::string& stage, const VprOptions& options) {
   const fs::path config_file = config_path(options.config);
   ensemble::ProtocolConfig config = load_command_config(config_file, options.data_root, options.threads);
+  if (options.query_mode == "exact") config.expert.query.mode = ensemble::QueryMode::Exact;
+  if (options.query_mode == "mean-drive") config.expert.query.mode = ensemble::QueryMode::MeanDrive;
   // Ranks sharing a machine share its cores, unless told otherwise.
   if (options.threads < 0 && config.threads == 0 && world.size() > 1)
     config.threads = std::max(1u, std::thread::hardware_concurrency() / unsigned(ensemble::processes_on_this_node()));
@@ -108,6 +111,10 @@ void add_vpr_command(CLI::App& app, bool& verbose) {
     command->add_option("--experts", options->experts,
                         "Folder of trained experts (default: OUT/experts); experts trained once serve every test-time variant");
     command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+    command->add_option("--query-mode", options->query_mode,
+                        "How record and query passes are simulated: exact (input spikes) or mean-drive (expected input "
+                        "drive, fast); overrides variants.query_mode")
+        ->check(CLI::IsMember({"exact", "mean-drive"}));
     command->add_flag("--no-progress", options->no_progress, "No progress bar");
     command->add_flag("--verbose,-v", verbose, "More log output");
   };

@@ -219,8 +219,9 @@ RecordedCounts load_counts(const std::filesystem::path& file, std::uint64_t inpu
   counts.pass = field<std::string>(c.metadata, "pass", file);
   counts.inputs_hash = from_hex(field<std::string>(c.metadata, "inputs_hash", file), file);
   if (inputs_hash != 0 && counts.inputs_hash != inputs_hash)
-    throw ModelFileError(fmt::format("{} was recorded from other images or another expert (inputs hash {}, expected "
-                                     "{}); remove it to record again",
+    throw ModelFileError(fmt::format("{} was recorded from other images or another expert, or under other test-time "
+                                     "settings (inputs hash {}, expected {}); remove it to record again, or give "
+                                     "this variant its own --out",
                                      file.string(), hex(counts.inputs_hash), hex(inputs_hash)));
   const auto rows = field<std::size_t>(c.metadata, "images", file), cols = field<std::size_t>(c.metadata, "neurons", file);
   const auto bytes = byte_count(rows, cols, sizeof(std::uint16_t));

@@ -285,7 +285,7 @@ TEST_F(ModelFile, AnotherConfigurationIsRefused) {
   save_counts(folder_ / "counts.nsc", sample_counts());
   const std::string counts = counts_error(folder_ / "counts.nsc", 42);
   EXPECT_CONTAINS(counts, (folder_ / "counts.nsc").string());
-  EXPECT_CONTAINS(counts, "was recorded from other images or another expert");
+  EXPECT_CONTAINS(counts, "was recorded from other images or another expert, or under other test-time settings");
 }
 
 TEST_F(ModelFile, MissingFileIsNamed) {

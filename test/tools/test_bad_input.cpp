@@ -153,6 +153,18 @@ TEST_F(BadInput, MissingConfigurationFile) {
   expect_refused(run(folder_ / "absent.toml"), {"--config", "File does not exist", (folder_ / "absent.toml").string()}, 2);
 }
 
+TEST_F(BadInput, UnknownQueryMode) {
+  expect_refused(run(config_file(config_text(suite_ / "data")), {"--query-mode", "fast"}),
+                 {"--query-mode", "fast", "exact", "mean-drive"}, 2);
+}
+
+TEST_F(BadInput, CountsOfTheOtherQueryModeAreNamedWithTheWayOut) {
+  copy_trained_out();
+  fs::remove(out_ / "results.json");
+  expect_refused(run(suite_ / "good.toml", {"--query-mode", "mean-drive"}),
+                 {(out_ / "counts").string(), "under other test-time settings", "its own --out"});
+}
+
 TEST_F(BadInput, BadCommandLineValue) {
   expect_refused(run(config_file(config_text(suite_ / "data")), {"--threads", "-1"}),
                  {"--threads", "-1", "not in range 0 to 1024"}, 2);
@@ -375,7 +387,8 @@ TEST_F(BadInput, RecordFileOfOtherImages) {
   // The query counts of expert 2 where the record counts of expert 3 belong.
   const fs::path file = out_ / "counts" / "record-0003.nsc";
   fs::copy_file(out_ / "counts" / "query-0002.nsc", file, fs::copy_options::overwrite_existing);
-  expect_refused(run(suite_ / "good.toml"), {file.string(), "was recorded from other images or another expert"});
+  expect_refused(run(suite_ / "good.toml"),
+                 {file.string(), "was recorded from other images or another expert, or under other test-time settings"});
 }
 
 TEST_F(BadInput, EvaluateBeforeCalibrate) {
