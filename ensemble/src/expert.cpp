@@ -48,20 +48,19 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
   if (model.theta_mv.size() != config.excitatory)
     fail_parameter("expert {}: {} theta values, the configuration expects {}", model.block, model.theta_mv.size(),
                    config.excitatory);
-  if (uses_mean_drive(config, pass))
+  if (uses_mean_drive(config, pass))  // the expected drive of the rates instead of their spikes
     drive_ = &partition_->add_population<models::RateSource>("input", config.inputs);
   else
     input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
   exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory, config.exc);
   inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
-  auto& inh = *inh_;
   if (drive_)
     partition_->connect(*drive_, *exc_, "ge", models::ExpectedDrive{model.weights});
   else
     plastic_ = &partition_->connect(*input_, *exc_, "ge", models::Dense{model.weights, model.delays_ms},
                                     models::TraceStdp{config.stdp});
-  partition_->connect(*exc_, inh, "ge", models::OneToOne{config.w_exc_to_inh});
-  partition_->connect(inh, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
+  partition_->connect(*exc_, *inh_, "ge", models::OneToOne{config.w_exc_to_inh});
+  partition_->connect(*inh_, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
   counts_ = &partition_->monitor_spike_counts(*exc_);
   for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
   rates_.resize(config.inputs);
@@ -87,10 +86,8 @@ void ExpertNetwork::set_input_rates(std::span<const float> rates) {
 void ExpertNetwork::rest(double duration_ms, bool learning) {
   if (learning) plastic();
   partition_->set_learning(learning);
-  if (drive_)
-    drive_->state().set_all(0.f);
-  else
-    input_->state().set_all(0.f);
+  std::fill(rates_.begin(), rates_.end(), 0.f);
+  set_input_rates(rates_);
   partition_->run(duration_ms);
 }
 

@@ -1,20 +1,18 @@
 #include "neuroshard/models/expected_drive.hpp"
 
+#include "neuroshard/models/input_rates.hpp"
+
 #include <algorithm>
 
 namespace neuroshard::models {
 
 void RateSource::State::set_rates(std::span<const float> rates) {
-  if (rates.size() != rate_hz.size())
-    fail_parameter("input rates: got {} values, expected {} (one per source)", rates.size(), rate_hz.size());
-  for (float r : rates)
-    if (!(r >= 0.f)) fail_parameter("input rate must be >= 0 Hz, got {}", r);
-  rate_hz.assign(rates.begin(), rates.end());
+  assign_rates(rate_hz, rates, "rate_source");
   ++version;
 }
 
 void RateSource::State::set_all(float rate) {
-  if (!(rate >= 0.f)) fail_parameter("input rate must be >= 0 Hz, got {}", rate);
+  if (!(rate >= 0.f)) fail_parameter("rate_source rate must be >= 0 Hz, got {}", rate);
   std::fill(rate_hz.begin(), rate_hz.end(), rate);
   ++version;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/models/input_rates.hpp"
 
 namespace neuroshard::models {
 
@@ -45,11 +46,7 @@ struct PoissonSource {
     bool redraw = true;
 
     void set_rates(std::span<const float> rates) {
-      if (rates.size() != rate_hz.size())
-        fail_parameter("poisson rates: got {} values, expected {} (one per source)", rates.size(), rate_hz.size());
-      for (float r : rates)
-        if (!(r >= 0.f)) fail_parameter("poisson rate must be >= 0 Hz, got {}", r);
-      rate_hz.assign(rates.begin(), rates.end());
+      assign_rates(rate_hz, rates, "poisson");
       redraw = true;
     }
     void set_all(float rate) {
