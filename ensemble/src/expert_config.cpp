@@ -6,7 +6,14 @@
 
 namespace neuroshard::ensemble {
 
-std::string_view to_string(ThetaAtTest value) { return value == ThetaAtTest::Learned ? "learned" : "mean"; }
+std::string_view to_string(ThetaAtTest value) {
+  switch (value) {
+    case ThetaAtTest::Learned: return "learned";
+    case ThetaAtTest::Mean: return "mean";
+    case ThetaAtTest::Uniform: return "uniform";
+  }
+  return "?";
+}
 std::string_view to_string(QueryMode value) { return value == QueryMode::Exact ? "exact" : "mean-drive"; }
 
 std::string ExpertConfig::describe_training() const {
@@ -32,6 +39,7 @@ std::string ExpertConfig::describe_training() const {
 std::string ExpertConfig::describe() const {
   std::string text = fmt::format("{} renormalise_after_training={} theta_at_test={}", describe_training(),
                                  renormalise_after_training, to_string(theta_at_test));
+  if (theta_at_test == ThetaAtTest::Uniform) text += fmt::format(" theta_test_mv={}", theta_test_mv);
   // Only a non-default query mode is spelled out, so that exact-mode hashes (stored with recorded
   // spike counts) are those of configurations written before the mode existed.
   if (query.mode != QueryMode::Exact)

@@ -20,6 +20,7 @@
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/sad.hpp"
 #include "neuroshard/ensemble/stable_hash.hpp"
+#include "neuroshard/ensemble/template_readout.hpp"
 #include "neuroshard/ensemble/training.hpp"
 #include "neuroshard/ensemble/traverse.hpp"
 
@@ -109,6 +110,8 @@ std::string variant_tag(const ProtocolConfig& c) {
   if (c.expert.stdp.pre_sign == models::PreTermSign::Depress) tags.push_back("depressing pre term");
   if (c.expert.renormalise_after_training) tags.push_back("renormalised");
   if (c.expert.theta_at_test == ThetaAtTest::Mean) tags.push_back("mean theta");
+  if (c.expert.theta_at_test == ThetaAtTest::Uniform)
+    tags.push_back(fmt::format("uniform theta {} mV", c.expert.theta_test_mv));
   if (c.fusion != FusionRule::MeanCount) tags.push_back(std::string(to_string(c.fusion)) + " fusion");
   std::string out;
   for (const auto& t : tags) out += ", " + t;
@@ -455,6 +458,7 @@ void VprPipeline::evaluate() {
     methods.push_back({"sad", gather_ranking(comm_, sad), {}, {}});
   }
   std::vector<bool> silent;  // on rank 0: the queries no expert answered (whatever theta_h)
+  std::size_t regularised = 0;  // the index of the regularised ensemble in methods
   {
     const std::string tag = variant_tag(config_);
     const OwnScores kept = fuse_at(0);
@@ -462,6 +466,7 @@ void VprPipeline::evaluate() {
     methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", gather_ranking(comm_, kept.block), silent,
                        {{"theta_h", 0, "disabled"}}});
     const OwnScores reg = fuse_at(theta_h_);
+    regularised = methods.size();
     methods.push_back({"ensemble-snn (regularised" + tag + ")", gather_ranking(comm_, reg.block), silent, {theta_param}});
     const std::vector<ScoreBlock> sequences = sequence_blocks(comm_, reg.block, config_.sequence_lengths);
     for (std::size_t i = 0; i < sequences.size(); ++i) {
@@ -471,6 +476,13 @@ void VprPipeline::evaluate() {
                          comm_.is_root() ? sequence_silent(silent, length) : std::vector<bool>{},
                          {theta_param, {"sequence_length", length, "reported"}}});
     }
+  }
+
+  if (config_.templates) {
+    const ScoreBlock templates{template_scores(experts, std::span(data_->queries).subspan(config_.test.first, n),
+                                               config_.test.first + own.first, own.count, config_.threads),
+                               own.first, n};
+    methods.push_back({"ensemble templates (learned weights, no spikes)", gather_ranking(comm_, templates), {}, {}});
   }
 
   // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
@@ -583,11 +595,28 @@ void VprPipeline::evaluate() {
                      "mean over neurons"},
       {"hyperactive", {{"neurons", hyper.neurons}, {"mean_precision", hyper.neurons ? hyper.sum / double(hyper.neurons) : 0.0}}},
       {"other", {{"neurons", other.neurons}, {"mean_precision", other.neurons ? other.sum / double(other.neurons) : 0.0}}}};
+  // Where the regularised answers go wrong: at the choice of the expert (the best place lies in
+  // another expert's block than the query's own place) or inside the right expert.
+  std::vector<std::size_t> block_of(n);
+  for (const Block* b : blocks_of(false, false))
+    for (std::size_t p = b->places.first; p < b->places.last; ++p) block_of[p - config_.test.first] = b->index;
+  std::size_t right_expert = 0, answered = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const auto best = methods[regularised].ranked.places_of(q);
+    if (best.empty() || silent[q]) continue;
+    ++answered;
+    right_expert += block_of[best.front()] == block_of[q];
+  }
+  const json decision = {
+      {"definition", "regularised ensemble, answered queries: the fraction whose best place lies in the block of the "
+                     "expert that covers the query's own place (same index)"},
+      {"right_expert_chosen", answered ? double(right_expert) / double(answered) : 0.0},
+      {"answered_queries", answered}};
   json test_curve = json::array();
   const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
   for (const auto& [theta, ranked] : test_curve_rankings)
     test_curve.push_back({{"theta_h", theta}, {"p_at_100r", ensemble::evaluate(ranked, truth, silent).p_at_100r}});
-  const json diagnostics = {{"theta_h", theta_h_}, {"neuron_precision", neuron_precision}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
+  const json diagnostics = {{"theta_h", theta_h_}, {"neuron_precision", neuron_precision}, {"decision", decision}, {"experts", per_expert}, {"theta_h_curve_test_for_analysis_only", test_curve},
                             {"theta_h_curve_calibration", calibration.at("curve")}};
   write_file_atomically(out_ / "diagnostics.json", diagnostics.dump(2));
   write_file_atomically(out_ / "predictions.csv", predictions_csv(results_));

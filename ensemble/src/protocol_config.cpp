@@ -203,8 +203,17 @@ void read_variants(Table t, ExpertConfig& e) {
     e.theta_at_test = ThetaAtTest::Learned;
   else if (theta == "mean")
     e.theta_at_test = ThetaAtTest::Mean;
+  else if (theta == "uniform")
+    e.theta_at_test = ThetaAtTest::Uniform;
   else
-    t.fail_field("theta_at_test", fmt::format("is '{}', expected 'learned' or 'mean'", theta));
+    t.fail_field("theta_at_test", fmt::format("is '{}', expected 'learned', 'mean' or 'uniform'", theta));
+  if (e.theta_at_test == ThetaAtTest::Uniform) {
+    if (!t.has("theta_test_mv"))
+      t.fail_field("theta_test_mv", "is missing: theta_at_test = \"uniform\" needs the one theta (mV) every neuron gets");
+    e.theta_test_mv = t.number("theta_test_mv", e.theta_test_mv, 0.0, 1e3);
+  } else if (t.has("theta_test_mv")) {
+    t.fail_field("theta_test_mv", "is only used with theta_at_test = \"uniform\"");
+  }
   const auto mode = t.get<std::string>("query_mode", "exact");
   if (mode == "exact")
     e.query.mode = QueryMode::Exact;
@@ -302,6 +311,7 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
     c.sequence_lengths = read_list<int>(*ev, "sequence_lengths", c.sequence_lengths, 1, 1000);
     c.sad = ev->get<bool>("sad", c.sad);
     c.single_snn = ev->get<bool>("single_snn", c.single_snn);
+    c.templates = ev->get<bool>("templates", c.templates);
     ev->finish();
   }
   top.finish();

@@ -18,6 +18,8 @@ ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model
                         static_cast<double>(model.theta_mv.size());
     std::fill(result.theta_mv.begin(), result.theta_mv.end(), static_cast<float>(mean));
   }
+  if (config.theta_at_test == ThetaAtTest::Uniform)
+    std::fill(result.theta_mv.begin(), result.theta_mv.end(), static_cast<float>(config.theta_test_mv));
   return result;
 }
 

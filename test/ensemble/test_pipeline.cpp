@@ -150,9 +150,14 @@ TEST_F(Pipeline, WritesEveryFileAndParsableResults) {
   EXPECT_EQ(document.at("format"), "neuroshard-results");
   EXPECT_NO_THROW(check_results_file(out / "results.json"));
   const json& results = document.at("results");
-  // sad, hyperactive kept, regularised, regularised + sequence L=2, single SNN.
-  ASSERT_EQ(results.size(), 5u);
+  // sad, hyperactive kept, regularised, regularised + sequence L=2, templates, single SNN.
+  ASSERT_EQ(results.size(), 6u);
   EXPECT_EQ(results[0].at("method"), "sad");
+  EXPECT_EQ(results[4].at("method"), "ensemble templates (learned weights, no spikes)");
+  const json decision = json::parse(read(out / "diagnostics.json")).at("decision");
+  EXPECT_GE(decision.at("right_expert_chosen").get<double>(), 0.0);
+  EXPECT_LE(decision.at("right_expert_chosen").get<double>(), 1.0);
+  EXPECT_LE(decision.at("answered_queries").get<std::size_t>(), 6u);
   for (const json& entry : results) {
     SCOPED_TRACE(entry.at("method").get<std::string>());
     EXPECT_EQ(entry.at("protocol"), "corridor-tiny");

@@ -70,6 +70,7 @@ fusion = "inverse-activity"
 sequence_lengths = [2, 5]
 sad = false
 single_snn = true
+templates = false
 )";
 
 ProtocolConfig parse(const std::string& text, const std::string& format = "toml") {
@@ -154,6 +155,7 @@ TEST(ProtocolConfig, ReadsEveryField) {
   EXPECT_EQ(c.sequence_lengths, (std::vector<int>{2, 5}));
   EXPECT_FALSE(c.sad);
   EXPECT_TRUE(c.single_snn);
+  EXPECT_FALSE(c.templates);
 }
 
 TEST(ProtocolConfig, ReadsTheMeanDriveQueryMode) {
@@ -163,6 +165,12 @@ TEST(ProtocolConfig, ReadsTheMeanDriveQueryMode) {
   EXPECT_EQ(c.expert.query.dt_ms, 0.25);
   EXPECT_EQ(c.expert.query.stimulus_ms, 150.0);
   EXPECT_EQ(c.expert.theta_at_test, ThetaAtTest::Learned);
+}
+
+TEST(ProtocolConfig, ReadsTheUniformTheta) {
+  const ProtocolConfig c = parse(edited(kFull, "theta_at_test = \"mean\"", "theta_at_test = \"uniform\"\ntheta_test_mv = 39.5"));
+  EXPECT_EQ(c.expert.theta_at_test, ThetaAtTest::Uniform);
+  EXPECT_EQ(c.expert.theta_test_mv, 39.5);
 }
 
 TEST(ProtocolConfig, OptionalTablesKeepTheReferenceDefaults) {
@@ -190,6 +198,7 @@ test = [5, 9]
   EXPECT_EQ(c.sequence_lengths, ProtocolConfig{}.sequence_lengths);
   EXPECT_TRUE(c.sad);
   EXPECT_FALSE(c.single_snn);
+  EXPECT_TRUE(c.templates);
 }
 
 TEST(ProtocolConfig, SeveralReferenceTraversesAndAFrameFilter) {
@@ -348,7 +357,13 @@ INSTANTIATE_TEST_SUITE_P(
         Mistake{"normalisation_total = 70.0", "normalisation_total = -nan", "training.normalisation_total",
                 "expected a number"},
         Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"median\"", "variants.theta_at_test",
-                "is 'median', expected 'learned' or 'mean'"},
+                "is 'median', expected 'learned', 'mean' or 'uniform'"},
+        Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"uniform\"", "variants.theta_test_mv",
+                "is missing: theta_at_test = \"uniform\" needs the one theta (mV)"},
+        Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"mean\"\ntheta_test_mv = 39", "variants.theta_test_mv",
+                "is only used with theta_at_test = \"uniform\""},
+        Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"uniform\"\ntheta_test_mv = -1", "variants.theta_test_mv",
+                "is -1, expected a value in [0, 1000]"},
         Mistake{"theta_at_test = \"mean\"", "query_mode = \"fast\"", "variants.query_mode",
                 "is 'fast', expected 'exact' or 'mean-drive'"},
         Mistake{"theta_at_test = \"mean\"", "query_dt_ms = 0", "variants.query_dt_ms", "expected a value in (0, 10]"},
@@ -425,7 +440,7 @@ TEST(ProtocolConfig, TomlSyntaxErrorNamesTheLine) {
   const std::string unterminated = error_of(edited(kFull, "[training]", "[training"));
   EXPECT_CONTAINS(unterminated, "cfg.toml:");
   EXPECT_CONTAINS(unterminated, ":32:");  // the line of the broken header
-  EXPECT_CONTAINS(error_of(kFull + "sad = true\n"), "cfg.toml:53:");  // a key given twice
+  EXPECT_CONTAINS(error_of(kFull + "sad = true\n"), "cfg.toml:54:");  // a key given twice
 }
 
 TEST(ProtocolConfig, JsonReadsTheSameAsToml) {
@@ -441,7 +456,7 @@ TEST(ProtocolConfig, JsonReadsTheSameAsToml) {
                  "intensity": 2.0, "normalisation_total": 70.0},
     "variants": {"renormalise_after_training": true, "theta_at_test": "mean"},
     "regularisation": {"theta_h_grid": [0, 3, 9], "fusion": "inverse-activity"},
-    "evaluation": {"sequence_lengths": [2, 5], "sad": false, "single_snn": true}})";
+    "evaluation": {"sequence_lengths": [2, 5], "sad": false, "single_snn": true, "templates": false}})";
   const ProtocolConfig from_json = parse(json, "json"), from_toml = parse(kFull);
   EXPECT_EQ(from_json.expert.hash(), from_toml.expert.hash());
   EXPECT_EQ(from_json.protocol, from_toml.protocol);

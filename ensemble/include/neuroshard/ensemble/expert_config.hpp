@@ -16,6 +16,8 @@ namespace neuroshard::ensemble {
 enum class ThetaAtTest {
   Learned,  // the reference: every neuron keeps its own learned theta
   Mean,     // every neuron gets the expert's mean theta (removes the low-theta "hub" neurons)
+  Uniform,  // every neuron of every expert gets one configured theta, so that the experts' answers
+            // compare on their drive alone, not on how high each expert's thresholds grew
 };
 
 // How an expert is simulated while it answers (record and query passes; training is always exact).
@@ -59,6 +61,7 @@ struct ExpertConfig {
   // trained expert before it answers, so the same trained experts serve every variant.
   bool renormalise_after_training = false;  // rescale each neuron's input weights to the total once more
   ThetaAtTest theta_at_test = ThetaAtTest::Learned;
+  double theta_test_mv = 0;  // the one theta of ThetaAtTest::Uniform
   QuerySchedule query{};
 
   // Stable hashes (FNV-1a over a canonical text form): of what shapes training (stored in every

@@ -57,6 +57,7 @@ struct ProtocolConfig {
   std::vector<int> sequence_lengths{2, 4, 6, 10};
   bool sad = true;         // the SAD baseline on identical input
   bool single_snn = false;  // the single non-modular SNN baseline (one neuron per place)
+  bool templates = true;    // the experts' weights read as templates, without spikes (template_readout.hpp)
 };
 
 // Loads a .toml or .json file. data_root_override replaces [data].root when given.
