@@ -24,18 +24,33 @@ namespace {
 namespace fs = std::filesystem;
 using ensemble::SpikeCounts;
 
-std::string method_name(hw::Backend backend) {
+std::string method_name(hw::Backend backend, int draw) {
   std::string name = std::string("ensemble-snn-") + hw::backend_name(backend);
   std::replace(name.begin(), name.end(), '_', '-');
-  return name;
+  return draw == 0 ? name : name + " (another input draw)";
+}
+
+// One backend answering on one draw of the input spikes.
+struct Run {
+  hw::Backend backend;
+  int draw;
+};
+
+// The input spikes of one expert's queries: draw 0 is keyed as it always was, so that answers kept
+// from before the noise floor existed stay valid.
+std::uint64_t draw_seed(std::uint64_t seed, std::size_t block, int draw) {
+  return draw == 0 ? RandomStream(seed, {0x4857, block}).next_u64()
+                   : RandomStream(seed, {0x4857, block, std::uint64_t(draw)}).next_u64();
 }
 
 // Everything one backend's answers of one expert depend on: what a kept counts file must match.
 std::uint64_t answers_hash(const ensemble::ProtocolConfig& config, const ensemble::ExpertModel& expert,
-                           hw::Backend backend, const hw::ResourceProfile& profile, const hw::CompileOptions& options,
+                           Run run, const hw::ResourceProfile& profile, const hw::CompileOptions& options,
                            std::uint64_t queries_hash) {
-  const std::string what = fmt::format("{} {} {} {} {}", config.expert.hash(), config.seed, expert.block,
-                                       expert.first_place, hw::backend_name(backend));
+  const hw::Backend backend = run.backend;
+  std::string what = fmt::format("{} {} {} {} {}", config.expert.hash(), config.seed, expert.block, expert.first_place,
+                                 hw::backend_name(backend));
+  if (run.draw != 0) what += fmt::format(" draw {}", run.draw);
   // The float reference model does not depend on the chip: its answers serve every profile.
   if (backend == hw::Backend::FloatConductance) return ensemble::stable_hash(what, queries_hash);
   const auto& q = options.quantiser;
@@ -114,21 +129,27 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
 
   // answers[b][i]: backend b, test expert i. Every expert sees its own draw of the input spikes
   // (keyed by the seed and its block), the same in every backend.
-  std::vector<std::vector<SpikeCounts>> answers(options.backends.size(), std::vector<SpikeCounts>(experts));
+  std::vector<Run> runs;
+  for (const hw::Backend backend : options.backends) runs.push_back({backend, 0});
+  if (options.noise_floor) runs.push_back({options.backends.front(), 1});
+  std::vector<std::vector<SpikeCounts>> answers(runs.size(), std::vector<SpikeCounts>(experts));
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  const std::size_t total = experts * options.backends.size() * queries;
+  const std::size_t total = experts * runs.size() * queries;
   if (!options.counts_folder.empty()) fs::create_directories(options.counts_folder);
   parallel_for(experts, options.threads, [&](std::size_t i) {
     const ensemble::ExpertModel& expert = set.experts[i];
     const hw::ExpertForms& forms = comparison.report.experts[i].forms;
     std::vector<models::SpikeListSource::Spike> spikes;
-    for (std::size_t b = 0; b < options.backends.size(); ++b) {
-      const hw::Backend backend = options.backends[b];
-      const std::uint64_t hash = answers_hash(config, expert, backend, profile, compile_options, queries_hash);
+    int spikes_draw = -1;
+    for (std::size_t b = 0; b < runs.size(); ++b) {
+      const hw::Backend backend = runs[b].backend;
+      const std::uint64_t hash = answers_hash(config, expert, runs[b], profile, compile_options, queries_hash);
+      const std::string name = runs[b].draw == 0 ? hw::backend_name(backend)
+                                                 : fmt::format("{}-draw{}", hw::backend_name(backend), runs[b].draw);
       const fs::path file = options.counts_folder.empty()
                                 ? fs::path()
-                                : options.counts_folder / fmt::format("hw-{}-{:04d}.nsc", hw::backend_name(backend), expert.block);
+                                : options.counts_folder / fmt::format("hw-{}-{:04d}.nsc", name, expert.block);
       if (!file.empty() && fs::exists(file)) {
         try {
           answers[b][i] = ensemble::load_counts(file, hash).counts;
@@ -137,12 +158,14 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
         }
       }
       if (answers[b][i].rows() != Eigen::Index(queries)) {
-        if (spikes.empty())
+        if (spikes_draw != runs[b].draw) {
           spikes = hw::poisson_presentations(rates, schedule, forms.reference.dt_ms,
-                                             RandomStream(config.seed, {0x4857, expert.block}).next_u64());
+                                             draw_seed(config.seed, expert.block, runs[b].draw));
+          spikes_draw = runs[b].draw;
+        }
         const hw::PresentationRun run = hw::run_presentations(forms, backend, spikes, queries, schedule);
         answers[b][i] = to_counts(run.excitatory_counts, forms.reference.excitatory_size());
-        if (!file.empty()) ensemble::save_counts(file, {expert.block, hw::backend_name(backend), hash, answers[b][i]});
+        if (!file.empty()) ensemble::save_counts(file, {expert.block, name, hash, answers[b][i]});
       }
       const std::size_t now = done += queries;
       if (options.progress) {
@@ -159,8 +182,9 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
     hw::measure_queries(comparison.report, std::span(rates).first(energy_queries), schedule, config.seed + 1);
   }
 
-  for (std::size_t b = 0; b < options.backends.size(); ++b) {
-    BackendAnswers a{options.backends[b], pipeline.score(method_name(options.backends[b]), answers[b], set)};
+  for (std::size_t b = 0; b < runs.size(); ++b) {
+    BackendAnswers a{runs[b].backend, runs[b].draw,
+                     pipeline.score(method_name(runs[b].backend, runs[b].draw), answers[b], set)};
     double spikes = 0;
     for (const SpikeCounts& counts : answers[b]) spikes += counts.cast<double>().sum();
     a.spikes_per_query = queries ? spikes / double(queries) : 0.0;
@@ -182,6 +206,7 @@ nlohmann::ordered_json HardwareComparison::to_json() const {
   for (const auto& a : answers) {
     const auto& e = a.result.evaluation;
     backends.push_back({{"backend", hw::backend_name(a.backend)},
+                        {"input_draw", a.draw},
                         {"method", a.result.method},
                         {"p_at_100r", e.p_at_100r},
                         {"recall_at_5", e.recall_at(5)},
@@ -219,14 +244,14 @@ nlohmann::ordered_json HardwareComparison::to_json() const {
 std::string HardwareComparison::to_table() const {
   std::string out = fmt::format("{}: {} test queries through {} experts; {} on {} cores, {} chips\n", protocol, queries,
                                 experts, report.profile.name, report.allocation.cores.size(), report.allocation.chips);
-  out += fmt::format("{:<34} {:>8} {:>8} {:>8} {:>10} {:>12} {:>14}\n", "model", "P@100R", "R@5", "AUC", "agreement",
+  out += fmt::format("{:<54} {:>8} {:>8} {:>8} {:>10} {:>12} {:>14}\n", "model", "P@100R", "R@5", "AUC", "agreement",
                      "spikes/query", "energy/query");
   for (const auto& a : answers) {
     const auto& e = a.result.evaluation;
     std::string energy = "-";
     if (a.backend == hw::Backend::FixedCurrent && report.queries)
       energy = fmt::format("{:.1f} uJ", 1e6 * report.queries->per_query(report.queries->dynamic_energy_j()));
-    out += fmt::format("{:<34} {:>7.1f}% {:>7.1f}% {:>8.3f} {:>9.1f}% {:>12.0f} {:>14}\n", a.result.method,
+    out += fmt::format("{:<54} {:>7.1f}% {:>7.1f}% {:>8.3f} {:>9.1f}% {:>12.0f} {:>14}\n", a.result.method,
                        100 * e.p_at_100r, 100 * e.recall_at(5), e.pr_auc, 100 * a.agreement, a.spikes_per_query, energy);
   }
   if (report.queries) {

@@ -28,6 +28,9 @@ std::vector<ensemble::ExpertModel> load_expert_folder(const std::filesystem::pat
 struct ComparisonOptions {
   // The first backend is the one every other is compared with.
   std::vector<hw::Backend> backends{hw::Backend::FloatConductance, hw::Backend::FixedCurrent};
+  // Also answer with the first backend on a second, independent draw of the input spikes: its
+  // agreement with the first backend is the noise floor every other agreement is read against.
+  bool noise_floor = false;
   std::size_t energy_queries = 100;  // the first queries, run once more with operations counted
   unsigned threads = 0;
   std::filesystem::path counts_folder;  // per expert and backend answers, kept for resuming
@@ -36,6 +39,7 @@ struct ComparisonOptions {
 
 struct BackendAnswers {
   hw::Backend backend;
+  int draw = 0;  // of the input spikes: 0 is the one every backend shares, 1 the noise floor's
   ensemble::MethodResult result;
   double spikes_per_query = 0;     // excitatory spikes of the whole ensemble
   double agreement = 1;            // queries whose prediction equals the first backend's

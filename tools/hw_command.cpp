@@ -34,6 +34,7 @@ struct HwOptions {
   int threads = -1;
   std::size_t energy_queries = 100;
   bool with_current = false;
+  bool noise_floor = false;
   bool no_progress = false;
 };
 
@@ -92,6 +93,7 @@ void run_compare(const HwOptions& options) {
   comparison_options.backends = {hw::Backend::FloatConductance};
   if (options.with_current) comparison_options.backends.push_back(hw::Backend::FloatCurrent);
   comparison_options.backends.push_back(hw::Backend::FixedCurrent);
+  comparison_options.noise_floor = options.noise_floor;
   comparison_options.energy_queries = options.energy_queries;
   comparison_options.threads = config.threads;
   comparison_options.counts_folder = out / "counts";
@@ -164,6 +166,8 @@ void add_hw_command(CLI::App& app, bool& verbose) {
       ->capture_default_str();
   compare->add_flag("--with-current", options->with_current,
                     "Also the float current-based model: the mapping's effect apart from quantisation's");
+  compare->add_flag("--noise-floor", options->noise_floor,
+                    "Also the float model on a second draw of the input spikes: the agreement to read the others against");
   compare->add_flag("--no-progress", options->no_progress, "No progress bar");
   add_hardware_options(compare, *options);
   compare->add_flag("--verbose,-v", verbose, "More log output");

@@ -117,6 +117,33 @@ TEST_F(HwCommand, TheSameAnswersForOneThreadAsForTwo) {
   EXPECT_EQ(read_text(out() / "hardware_comparison.json"), two_comparison);
 }
 
+TEST_F(HwCommand, TheNoiseFloorAddsTheFloatModelOnAnotherDrawAndChangesNoOtherRow) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path folder = suite_ / "noise-floor";
+  fs::remove_all(folder);
+  fs::copy(out(), folder, fs::copy_options::recursive);
+  std::vector<std::string> arguments = compare_arguments(folder, "2");
+  arguments.push_back("--noise-floor");
+  const Finished f = run_program(arguments, suite_ / "logs-noise-floor");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const json with = results_without_timings(folder / "results_fixed.json");
+  const json without = results_without_timings(out() / "results_fixed.json");
+  ASSERT_EQ(with.at("results").size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(with.at("results")[i], without.at("results")[i]);
+  EXPECT_EQ(with.at("results")[3].at("method"), "ensemble-snn-float-conductance (another input draw)");
+  const json backends = json::parse(read_text(folder / "hardware_comparison.json")).at("backends");
+  EXPECT_EQ(backends[3].at("backend"), "float_conductance");
+  EXPECT_EQ(backends[3].at("input_draw"), 1);
+  EXPECT_EQ(backends[0].at("input_draw"), 0);
+  // Another draw of the input spikes gives other spike counts.
+  for (const char* block : {"0001", "0002"}) {
+    const fs::path first = folder / "counts" / (std::string("hw-float_conductance-") + block + ".nsc");
+    const fs::path second = folder / "counts" / (std::string("hw-float_conductance-draw1-") + block + ".nsc");
+    ASSERT_TRUE(fs::exists(second)) << second;
+    EXPECT_NE(read_text(first), read_text(second)) << block;
+  }
+}
+
 TEST_F(HwCommand, CompileWritesTheHardwareReportOfEveryTrainedExpert) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
   const fs::path report_folder = suite_ / "compiled";
