@@ -113,6 +113,7 @@ std::string variant_tag(const ProtocolConfig& c) {
   if (c.expert.theta_at_test == ThetaAtTest::Uniform)
     tags.push_back(fmt::format("uniform theta {} mV", c.expert.theta_test_mv));
   if (c.fusion != FusionRule::MeanCount) tags.push_back(std::string(to_string(c.fusion)) + " fusion");
+  if (c.expert.query.mode != QueryMode::Exact) tags.push_back(std::string(to_string(c.expert.query.mode)) + " answers");
   std::string out;
   for (const auto& t : tags) out += ", " + t;
   return out;

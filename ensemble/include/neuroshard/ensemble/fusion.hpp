@@ -32,8 +32,8 @@ struct FusedScores {
 // How counts become scores (the reference is MeanCount; the others are named variants).
 enum class FusionRule {
   MeanCount,            // sum of assigned counts / assigned neurons (the reference)
-  InverseActivity,      // each count weighted by log(R / h_e), R = recorded places: neurons that fire
-                        // everywhere say little (a soft form of removing hyperactive neurons)
+  InverseActivity,      // each count weighted by log((R + 1) / (h_e + 1)), R = recorded places: neurons
+                        // that fire everywhere say little (a soft form of removing hyperactive neurons)
   PerExpertNormalised,  // each expert's scores for a query divided by that expert's total count, so
                         // that no expert wins by being more excitable than the others
 };
