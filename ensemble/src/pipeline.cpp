@@ -459,7 +459,8 @@ void VprPipeline::evaluate() {
     methods.push_back({"sad", gather_ranking(comm_, sad), {}, {}});
   }
   std::vector<bool> silent;  // on rank 0: the queries no expert answered (whatever theta_h)
-  std::size_t regularised = 0;  // the index of the regularised ensemble in methods
+  std::size_t regularised = 0;  // the index of the regularised ensemble in methods (kept just before it)
+  std::optional<std::size_t> templates_at;  // and of the templates
   {
     const std::string tag = variant_tag(config_);
     const OwnScores kept = fuse_at(0);
@@ -483,6 +484,7 @@ void VprPipeline::evaluate() {
     const ScoreBlock templates{template_scores(experts, std::span(data_->queries).subspan(config_.test.first, n),
                                                config_.test.first + own.first, own.count, config_.threads),
                                own.first, n};
+    templates_at = methods.size();
     methods.push_back({"ensemble templates (learned weights, no spikes)", gather_ranking(comm_, templates), {}, {}});
   }
 
@@ -596,23 +598,29 @@ void VprPipeline::evaluate() {
                      "mean over neurons"},
       {"hyperactive", {{"neurons", hyper.neurons}, {"mean_precision", hyper.neurons ? hyper.sum / double(hyper.neurons) : 0.0}}},
       {"other", {{"neurons", other.neurons}, {"mean_precision", other.neurons ? other.sum / double(other.neurons) : 0.0}}}};
-  // Where the regularised answers go wrong: at the choice of the expert (the best place lies in
-  // another expert's block than the query's own place) or inside the right expert.
+  // Where the answers go wrong: at the choice of the expert (the best place lies in another
+  // expert's block than the query's own place) or inside the right expert.
   std::vector<std::size_t> block_of(n);
   for (const Block* b : blocks_of(false, false))
     for (std::size_t p = b->places.first; p < b->places.last; ++p) block_of[p - config_.test.first] = b->index;
-  std::size_t right_expert = 0, answered = 0;
-  for (std::size_t q = 0; q < n; ++q) {
-    const auto best = methods[regularised].ranked.places_of(q);
-    if (best.empty() || silent[q]) continue;
-    ++answered;
-    right_expert += block_of[best.front()] == block_of[q];
-  }
+  std::size_t answered = 0;
+  for (std::size_t q = 0; q < n; ++q) answered += !silent[q];
+  auto right_expert_chosen = [&](const Scored& m) {
+    std::size_t right = 0;
+    for (std::size_t q = 0; q < n; ++q) {
+      const auto best = m.ranked.places_of(q);
+      right += !silent[q] && !best.empty() && block_of[best.front()] == block_of[q];
+    }
+    return answered ? double(right) / double(answered) : 0.0;
+  };
+  json chosen = {{"hyperactive_kept", right_expert_chosen(methods[regularised - 1])},
+                 {"regularised", right_expert_chosen(methods[regularised])}};
+  if (templates_at) chosen["templates"] = right_expert_chosen(methods[*templates_at]);
   const json decision = {
-      {"definition", "regularised ensemble, answered queries: the fraction whose best place lies in the block of the "
-                     "expert that covers the query's own place (same index)"},
-      {"right_expert_chosen", answered ? double(right_expert) / double(answered) : 0.0},
-      {"answered_queries", answered}};
+      {"definition", "answered queries whose best place lies in the block of the expert that covers the query's own "
+                     "place (same index); the experts' own-place R@1 is per expert below"},
+      {"answered_queries", answered},
+      {"right_expert_chosen", chosen}};
   json test_curve = json::array();
   const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
   for (const auto& [theta, ranked] : test_curve_rankings)

@@ -155,8 +155,10 @@ TEST_F(Pipeline, WritesEveryFileAndParsableResults) {
   EXPECT_EQ(results[0].at("method"), "sad");
   EXPECT_EQ(results[4].at("method"), "ensemble templates (learned weights, no spikes)");
   const json decision = json::parse(read(out / "diagnostics.json")).at("decision");
-  EXPECT_GE(decision.at("right_expert_chosen").get<double>(), 0.0);
-  EXPECT_LE(decision.at("right_expert_chosen").get<double>(), 1.0);
+  for (const char* method : {"hyperactive_kept", "regularised"}) {
+    EXPECT_GE(decision.at("right_expert_chosen").at(method).get<double>(), 0.0) << method;
+    EXPECT_LE(decision.at("right_expert_chosen").at(method).get<double>(), 1.0) << method;
+  }
   EXPECT_LE(decision.at("answered_queries").get<std::size_t>(), 6u);
   for (const json& entry : results) {
     SCOPED_TRACE(entry.at("method").get<std::string>());
