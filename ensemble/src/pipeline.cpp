@@ -113,6 +113,7 @@ std::string variant_tag(const ProtocolConfig& c) {
   if (c.expert.theta_at_test == ThetaAtTest::Uniform)
     tags.push_back(fmt::format("uniform theta {} mV", c.expert.theta_test_mv));
   if (c.fusion != FusionRule::MeanCount) tags.push_back(std::string(to_string(c.fusion)) + " fusion");
+  if (c.theta_h_transfer == ProtocolConfig::ThetaHTransfer::PerRecordedPlace) tags.push_back("theta_h per recorded place");
   if (c.expert.query.mode != QueryMode::Exact) tags.push_back(std::string(to_string(c.expert.query.mode)) + " answers");
   std::string out;
   for (const auto& t : tags) out += ", " + t;
@@ -419,8 +420,12 @@ void VprPipeline::evaluate() {
   const auto start = Clock::now();
   // calibration.json is read by rank 0, which sends theta_h to the others.
   const json calibration = comm_.is_root() ? read_json(out_ / "calibration.json", "evaluate") : json::object();
-  theta_h_ = static_cast<std::uint32_t>(std::stoul(
+  const auto calibrated = static_cast<std::uint32_t>(std::stoul(
       comm_.broadcast(comm_.is_root() ? std::to_string(calibration.at("theta_h").get<std::uint32_t>()) : "")));
+  theta_h_ = config_.test_theta_h(calibrated);
+  if (comm_.is_root() && theta_h_ != calibrated)
+    spdlog::info("evaluate: theta_h = {} on the test block ({} on the calibration block, per recorded place)", theta_h_,
+                 calibrated);
   const auto experts = load_experts(false);
   // The record pass only matters when neurons are masked or weighted by their activity: with
   // theta_h = 0 and mean-count fusion it is skipped (and so is the theta_h curve below).
@@ -446,8 +451,10 @@ void VprPipeline::evaluate() {
     std::vector<TunedParameter> tuned;
   };
   std::vector<Scored> methods;
-  const TunedParameter theta_param{"theta_h", theta_h_,
-                                   comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string()};
+  std::string chosen_on = comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string();
+  if (theta_h_ != calibrated)
+    chosen_on += fmt::format("; {} there, scaled to the test block's {} recorded places", calibrated, config_.test.size());
+  const TunedParameter theta_param{"theta_h", theta_h_, chosen_on};
   if (config_.sad) {
     const auto& references = data_->references.front();
     const auto own_first = static_cast<std::ptrdiff_t>(config_.test.first + own.first);
@@ -636,7 +643,7 @@ void VprPipeline::evaluate() {
 VprPipeline::TestSet VprPipeline::test_set() {
   TestSet set;
   const json calibration = read_json(out_ / "calibration.json", "the test set");
-  set.theta_h = calibration.at("theta_h").get<std::uint32_t>();
+  set.theta_h = config_.test_theta_h(calibration.at("theta_h").get<std::uint32_t>());
   set.experts = load_experts(false, false);
   for (const SpikeCounts& record : responses(false, Pass::Record, "record", false))
     set.activity.push_back(place_activity(record));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -305,6 +306,14 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
     else
       reg->fail_field("fusion", fmt::format("is '{}', expected 'mean-count' (reference), 'inverse-activity' or "
                                             "'per-expert-normalised'", fusion));
+    const auto transfer = reg->get<std::string>("theta_h_transfer", "unchanged");
+    if (transfer == "unchanged")
+      c.theta_h_transfer = ProtocolConfig::ThetaHTransfer::Unchanged;
+    else if (transfer == "per-recorded-place")
+      c.theta_h_transfer = ProtocolConfig::ThetaHTransfer::PerRecordedPlace;
+    else
+      reg->fail_field("theta_h_transfer",
+                      fmt::format("is '{}', expected 'unchanged' (reference) or 'per-recorded-place'", transfer));
     reg->finish();
   }
   if (auto ev = top.table("evaluation")) {
@@ -327,6 +336,12 @@ ProtocolConfig load_protocol_config(const std::filesystem::path& file,
   const std::string extension = file.extension().string();
   const std::string format = extension == ".toml" ? "toml" : extension == ".json" ? "json" : extension;
   return parse_protocol_config(text.str(), format, file.string(), file.parent_path(), data_root_override);
+}
+
+std::uint32_t ProtocolConfig::test_theta_h(std::uint32_t calibrated) const {
+  if (theta_h_transfer == ThetaHTransfer::Unchanged || calibration.size() == 0) return calibrated;
+  return static_cast<std::uint32_t>(
+      std::llround(double(calibrated) * double(test.size()) / double(calibration.size())));
 }
 
 }  // namespace neuroshard::ensemble

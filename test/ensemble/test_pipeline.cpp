@@ -194,6 +194,25 @@ TEST_F(Pipeline, ASecondRunResumesWithoutRetrainingAndGivesTheSameNumbers) {
   EXPECT_EQ(again.theta_h(), first_theta_h_);
 }
 
+TEST_F(Pipeline, ThetaHPerRecordedPlaceScalesTheCalibratedValueToTheTestBlock) {
+  const fs::path out = copy_of_first("theta-h-transfer");
+  ProtocolConfig config = tiny_config();
+  config.theta_h_transfer = ProtocolConfig::ThetaHTransfer::PerRecordedPlace;
+  VprPipeline scaled(config, out);
+  scaled.evaluate();
+  // 4 calibration places, 6 test places: theta_h x 1.5, rounded to the nearest place.
+  const auto expected = static_cast<std::uint32_t>(std::llround(first_theta_h_ * 1.5));
+  EXPECT_EQ(scaled.theta_h(), expected);
+  EXPECT_EQ(json::parse(read(out / "diagnostics.json")).at("theta_h"), expected);
+  const json results = json::parse(read(out / "results.json"));
+  const json& regularised = results.at("results")[2];
+  EXPECT_NE(regularised.at("method").get<std::string>().find("theta_h per recorded place"), std::string::npos);
+  EXPECT_EQ(regularised.at("tuned")[0].at("value"), expected);
+  EXPECT_NE(regularised.at("tuned")[0].at("source").get<std::string>().find("scaled to the test block's 6 recorded places"),
+            std::string::npos)
+      << regularised.at("tuned")[0].at("source");
+}
+
 TEST_F(Pipeline, TheMeanDriveQueryModeAnswersWithTheSameTrainedExperts) {
   // A variant's own output folder, answering with the experts of the first run.
   const fs::path out = root_ / "mean-drive", experts = copy_of_first("mean-drive-source") / "experts";

@@ -173,6 +173,19 @@ TEST(ProtocolConfig, ReadsTheUniformTheta) {
   EXPECT_EQ(c.expert.theta_test_mv, 39.5);
 }
 
+TEST(ProtocolConfig, ThetaHTransfersUnchangedOrPerRecordedPlace) {
+  ProtocolConfig c = parse(edited(kFull, "fusion = \"inverse-activity\"", "theta_h_transfer = \"per-recorded-place\""));
+  EXPECT_EQ(c.theta_h_transfer, ProtocolConfig::ThetaHTransfer::PerRecordedPlace);
+  c.calibration = {0, 500};
+  c.test = {500, 2761};
+  EXPECT_EQ(c.test_theta_h(10), 45u);  // 10 x 2261 / 500 = 45.2
+  EXPECT_EQ(c.test_theta_h(5), 23u);   // 22.6
+  EXPECT_EQ(c.test_theta_h(0), 0u);
+  c.theta_h_transfer = ProtocolConfig::ThetaHTransfer::Unchanged;
+  EXPECT_EQ(c.test_theta_h(10), 10u);
+  EXPECT_EQ(parse(kFull).theta_h_transfer, ProtocolConfig::ThetaHTransfer::Unchanged);
+}
+
 TEST(ProtocolConfig, OptionalTablesKeepTheReferenceDefaults) {
   const ProtocolConfig c = parse(R"(protocol = "p"
 [data]
@@ -375,6 +388,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "is empty, expected at least one value"},
         Mistake{"fusion = \"inverse-activity\"", "fusion = \"max\"", "regularisation.fusion",
                 "is 'max', expected 'mean-count' (reference), 'inverse-activity' or 'per-expert-normalised'"},
+        Mistake{"fusion = \"inverse-activity\"", "theta_h_transfer = \"scaled\"", "regularisation.theta_h_transfer",
+                "is 'scaled', expected 'unchanged' (reference) or 'per-recorded-place'"},
         Mistake{"sequence_lengths = [2, 5]", "sequence_lengths = [0]", "evaluation.sequence_lengths",
                 "holds 0, expected integers in [1, 1000]"},
         Mistake{"calibration = [0, 25]", "calibration = [5, 5]", "places.calibration",

@@ -54,6 +54,14 @@ struct ProtocolConfig {
   ExpertConfig expert;
   std::vector<std::uint32_t> theta_h_grid{0, 5, 10, 20, 40, 60, 80, 100, 120, 140, 160, 180, 200};
   FusionRule fusion = FusionRule::MeanCount;
+  // How the theta_h chosen on the calibration block is applied to the test block. A neuron's h_e
+  // counts the places of its record pass, and the two blocks record different numbers of places.
+  enum class ThetaHTransfer {
+    Unchanged,          // the reference: the same number of places
+    PerRecordedPlace,   // the same fraction of the recorded places: theta_h x test places / calibration places
+  } theta_h_transfer = ThetaHTransfer::Unchanged;
+  // The theta_h the test block uses for one chosen on the calibration block.
+  std::uint32_t test_theta_h(std::uint32_t calibrated) const;
   std::vector<int> sequence_lengths{2, 4, 6, 10};
   bool sad = true;         // the SAD baseline on identical input
   bool single_snn = false;  // the single non-modular SNN baseline (one neuron per place)
