@@ -65,9 +65,8 @@ void run_stage_on(const ensemble::Communicator& world, const std::string& stage,
   if (world.is_root() && (stage == "run" || stage == "evaluate")) {
     std::cout << ensemble::comparison_table(pipeline.results());
     const bool scaled = config.theta_h_transfer == ensemble::ProtocolConfig::ThetaHTransfer::PerRecordedPlace;
-    std::cout << fmt::format("theta_h = {} ({} on the calibration block); results in {}\n", pipeline.theta_h(),
-                             scaled ? "chosen there and scaled per recorded place" : "chosen",
-                             (out / "results.json").string());
+    std::cout << fmt::format("theta_h = {} (chosen on the calibration block{}); results in {}\n", pipeline.theta_h(),
+                             scaled ? ", then scaled per recorded place" : "", (out / "results.json").string());
   }
 }
 
