@@ -34,7 +34,7 @@ enum class FusionRule {
   MeanCount,            // sum of assigned counts / assigned neurons (the reference)
   InverseActivity,      // each count weighted by log((R + 1) / (h_e + 1)), R = recorded places: neurons
                         // that fire everywhere say little (a soft form of removing hyperactive neurons)
-  PerExpertNormalised,  // each expert's scores for a query divided by that expert's total count, so
+  PerExpertNormalised,  // each expert's scores for a query divided by their sum (the expert's total), so
                         // that no expert wins by being more excitable than the others
 };
 
