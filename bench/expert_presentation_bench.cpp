@@ -1,23 +1,33 @@
 // One reference expert presented one real Nordland image (350 ms image + 150 ms rest, dt 0.1 ms)
-// on one core, with STDP on (training) and off (test). A synaptic event is one input spike
+// on one core, with STDP on (training) and off (test), and trained on a block of 25 images. A synaptic event is one input spike
 // reaching one excitatory neuron (the 784 x 400 plastic projection); the recurrent E->I and I->E
 // deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include "reference_expert_network.hpp"
 
 namespace {
 
-void present(benchmark::State& state, bool learning) {
+// The 25 consecutive frames of one training block (every tenth summer frame from images-00210).
+std::vector<std::vector<float>> block_rates() {
+  std::vector<std::vector<float>> block;
+  for (int i = 0; i < 25; ++i) block.push_back(neuroshard::bench::nordland_rates(fmt::format("images-{:05d}.png", 210 + 10 * i)));
+  return block;
+}
+
+// Presents `images` in turn, one per iteration (a single image: the same one every time).
+void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images) {
   using namespace neuroshard;
   bench::ReferenceExpert expert;
-  const auto rates = bench::nordland_rates();
-  for (int warm = 0; warm < 3; ++warm) expert.present(rates, true);  // past the synchronous first image
+  for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
   std::uint64_t spikes = 0;
+  std::size_t next = 0;
   for (auto _ : state) {
     expert.counts.restart();
-    expert.present(rates, learning);
+    expert.present(images[next], learning);
+    next = next + 1 == images.size() ? 0 : next + 1;
     spikes += expert.counts.total();
   }
   const double n = static_cast<double>(state.iterations());
@@ -31,11 +41,15 @@ void present(benchmark::State& state, bool learning) {
   state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * 5000.0 * n, benchmark::Counter::kIsRate);
 }
 
-void BM_TrainPresentation(benchmark::State& state) { present(state, true); }
-void BM_TestPresentation(benchmark::State& state) { present(state, false); }
+void BM_TrainPresentation(benchmark::State& state) { present(state, true, {neuroshard::bench::nordland_rates()}); }
+void BM_TestPresentation(benchmark::State& state) { present(state, false, {neuroshard::bench::nordland_rates()}); }
+// Training as an expert sees it: the block's 25 places in order, epoch after epoch (fewer spikes
+// per presentation than one image shown again and again, whose winners keep winning).
+void BM_TrainBlock(benchmark::State& state) { present(state, true, block_rates()); }
 
 BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainBlock)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 
 }  // namespace
 

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -64,6 +67,28 @@ class Table {
     return node_.at(key);
   }
   bool has(const std::string& key) const { return node_.contains(key); }
+
+  // A string field naming one of a fixed set of values; the first is the default. A value not in
+  // the set is reported with the whole set, each with its note (e.g. which one the reference uses).
+  template <class E>
+  struct Option {
+    const char* name;
+    E value;
+    const char* note = nullptr;
+  };
+  template <class E>
+  E choice(const std::string& key, std::initializer_list<Option<E>> options) {
+    const auto value = get<std::string>(key, options.begin()->name);
+    for (const Option<E>& o : options)
+      if (value == o.name) return o.value;
+    std::string expected;
+    for (std::size_t i = 0; i < options.size(); ++i) {
+      const Option<E>& o = options.begin()[i];
+      if (i > 0) expected += i + 1 == options.size() ? " or " : ", ";
+      expected += fmt::format("'{}'{}", o.name, o.note ? fmt::format(" ({})", o.note) : "");
+    }
+    fail_field(key, fmt::format("is '{}', expected {}", value, expected));
+  }
 
   // Every key present must have been read.
   void finish() const {
@@ -171,13 +196,8 @@ void read_network(Table t, ExpertConfig& e) {
   e.exc.tau_theta_ms = t.number("tau_theta_ms", e.exc.tau_theta_ms, 0.0, 1e12, true);
   e.stdp.nu_pre = t.number("nu_pre", e.stdp.nu_pre, 0.0, 1.0);
   e.stdp.nu_post = t.number("nu_post", e.stdp.nu_post, 0.0, 1.0);
-  const auto sign = t.get<std::string>("pre_sign", "potentiate");
-  if (sign == "potentiate")
-    e.stdp.pre_sign = models::PreTermSign::Potentiate;
-  else if (sign == "depress")
-    e.stdp.pre_sign = models::PreTermSign::Depress;
-  else
-    t.fail_field("pre_sign", fmt::format("is '{}', expected 'potentiate' (reference code) or 'depress' (Diehl & Cook)", sign));
+  e.stdp.pre_sign = t.choice<models::PreTermSign>("pre_sign", {{"potentiate", models::PreTermSign::Potentiate, "reference code"},
+                                                                 {"depress", models::PreTermSign::Depress, "Diehl & Cook"}});
   e.w_exc_to_inh = static_cast<float>(t.number("w_exc_to_inh", e.w_exc_to_inh, 0.0, 1e4));
   e.w_inh_to_exc = static_cast<float>(t.number("w_inh_to_exc", e.w_inh_to_exc, 0.0, 1e4));
   e.dt_ms = t.number("dt_ms", e.dt_ms, 0.0, 10.0, true);
@@ -199,15 +219,8 @@ void read_training(Table t, ExpertConfig& e) {
 
 void read_variants(Table t, ExpertConfig& e) {
   e.renormalise_after_training = t.get<bool>("renormalise_after_training", e.renormalise_after_training);
-  const auto theta = t.get<std::string>("theta_at_test", "learned");
-  if (theta == "learned")
-    e.theta_at_test = ThetaAtTest::Learned;
-  else if (theta == "mean")
-    e.theta_at_test = ThetaAtTest::Mean;
-  else if (theta == "uniform")
-    e.theta_at_test = ThetaAtTest::Uniform;
-  else
-    t.fail_field("theta_at_test", fmt::format("is '{}', expected 'learned', 'mean' or 'uniform'", theta));
+  e.theta_at_test = t.choice<ThetaAtTest>(
+      "theta_at_test", {{"learned", ThetaAtTest::Learned}, {"mean", ThetaAtTest::Mean}, {"uniform", ThetaAtTest::Uniform}});
   if (e.theta_at_test == ThetaAtTest::Uniform) {
     if (!t.has("theta_test_mv"))
       t.fail_field("theta_test_mv", "is missing: theta_at_test = \"uniform\" needs the one theta (mV) every neuron gets");
@@ -215,13 +228,7 @@ void read_variants(Table t, ExpertConfig& e) {
   } else if (t.has("theta_test_mv")) {
     t.fail_field("theta_test_mv", "is only used with theta_at_test = \"uniform\"");
   }
-  const auto mode = t.get<std::string>("query_mode", "exact");
-  if (mode == "exact")
-    e.query.mode = QueryMode::Exact;
-  else if (mode == "mean-drive")
-    e.query.mode = QueryMode::MeanDrive;
-  else
-    t.fail_field("query_mode", fmt::format("is '{}', expected 'exact' or 'mean-drive'", mode));
+  e.query.mode = t.choice<QueryMode>("query_mode", {{"exact", QueryMode::Exact}, {"mean-drive", QueryMode::MeanDrive}});
   e.query.dt_ms = t.number("query_dt_ms", e.query.dt_ms, 0.0, 10.0, true);
   e.query.stimulus_ms = t.number("query_stimulus_ms", e.query.stimulus_ms, 0.0, 1e6, true);
   t.finish();
@@ -249,6 +256,15 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
   c.file = origin;
   Table top(document, "", origin);
   c.protocol = top.required<std::string>("protocol");
+  // The name becomes the default output folder and appears in every result file.
+  const bool plain = !c.protocol.empty() && c.protocol.front() != '.' &&
+                     std::all_of(c.protocol.begin(), c.protocol.end(), [](unsigned char ch) {
+                       return std::isalnum(ch) || ch == '-' || ch == '_' || ch == '.';
+                     });
+  if (!plain)
+    top.fail_field("protocol", fmt::format("is '{}', expected a name of letters, digits, '-', '_' and '.' not starting "
+                                           "with '.' (it names the default output folder)",
+                                           c.protocol));
   c.seed = top.get<std::uint64_t>("seed", 0);
   c.threads = static_cast<unsigned>(top.count("threads", 0, 0, 1024));
 
@@ -296,24 +312,12 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
   if (auto reg = top.table("regularisation")) {
     c.theta_h_grid = read_list<std::uint32_t>(*reg, "theta_h_grid", c.theta_h_grid, 0, 1000000);
     if (c.theta_h_grid.empty()) reg->fail_field("theta_h_grid", "is empty, expected at least one value");
-    const auto fusion = reg->get<std::string>("fusion", "mean-count");
-    if (fusion == "mean-count")
-      c.fusion = FusionRule::MeanCount;
-    else if (fusion == "inverse-activity")
-      c.fusion = FusionRule::InverseActivity;
-    else if (fusion == "per-expert-normalised")
-      c.fusion = FusionRule::PerExpertNormalised;
-    else
-      reg->fail_field("fusion", fmt::format("is '{}', expected 'mean-count' (reference), 'inverse-activity' or "
-                                            "'per-expert-normalised'", fusion));
-    const auto transfer = reg->get<std::string>("theta_h_transfer", "unchanged");
-    if (transfer == "unchanged")
-      c.theta_h_transfer = ProtocolConfig::ThetaHTransfer::Unchanged;
-    else if (transfer == "per-recorded-place")
-      c.theta_h_transfer = ProtocolConfig::ThetaHTransfer::PerRecordedPlace;
-    else
-      reg->fail_field("theta_h_transfer",
-                      fmt::format("is '{}', expected 'unchanged' (reference) or 'per-recorded-place'", transfer));
+    c.fusion = reg->choice<FusionRule>("fusion", {{"mean-count", FusionRule::MeanCount, "reference"},
+                                                  {"inverse-activity", FusionRule::InverseActivity},
+                                                  {"per-expert-normalised", FusionRule::PerExpertNormalised}});
+    using Transfer = ProtocolConfig::ThetaHTransfer;
+    c.theta_h_transfer = reg->choice<Transfer>(
+        "theta_h_transfer", {{"unchanged", Transfer::Unchanged, "reference"}, {"per-recorded-place", Transfer::PerRecordedPlace}});
     reg->finish();
   }
   if (auto ev = top.table("evaluation")) {

@@ -340,6 +340,10 @@ INSTANTIATE_TEST_SUITE_P(
     EveryBound, OutOfRange,
     ::testing::Values(
         Mistake{"seed = 7", "seed = -1", "seed", "expected a non-negative integer"},
+        Mistake{"protocol = \"corridor\"", "protocol = \"../elsewhere\"", "protocol",
+                "is '../elsewhere', expected a name of letters, digits, '-', '_' and '.' not starting with '.'"},
+        Mistake{"protocol = \"corridor\"", "protocol = \"\"", "protocol", "is '', expected a name of letters"},
+        Mistake{"protocol = \"corridor\"", "protocol = \"a b\"", "protocol", "is 'a b', expected a name"},
         Mistake{"threads = 2", "threads = 5000", "threads", "is 5000, expected an integer in [0, 1024]"},
         Mistake{"block_size = 20", "block_size = 0", "places.block_size", "is 0, expected an integer in [1, "},
         Mistake{"tolerance = 2", "tolerance = -1", "ground_truth.tolerance", "is -1, expected an integer in [0, "},
@@ -371,6 +375,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "expected a number"},
         Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"median\"", "variants.theta_at_test",
                 "is 'median', expected 'learned', 'mean' or 'uniform'"},
+        Mistake{"theta_at_test = \"mean\"", "theta_at_test = 2", "variants.theta_at_test", "is 2, expected a string"},
         Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"uniform\"", "variants.theta_test_mv",
                 "is missing: theta_at_test = \"uniform\" needs the one theta (mV)"},
         Mistake{"theta_at_test = \"mean\"", "theta_at_test = \"mean\"\ntheta_test_mv = 39", "variants.theta_test_mv",

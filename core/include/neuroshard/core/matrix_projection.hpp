@@ -94,6 +94,10 @@ class MatrixProjection final : public ProjectionBase {
       const Index* __restrict target = matrix_.target_ids().data();
       const std::uint32_t* __restrict arriving = arriving_.data();
       for (std::size_t i = 0; i < count; ++i) {
+        // The synapses of one step lie in ~a hundred rows across the matrix: ask for the weight
+        // and target of one kPrefetch arrivals ahead (the list has that much slack).
+        __builtin_prefetch(weight + arriving[i + kPrefetch]);
+        __builtin_prefetch(target + arriving[i + kPrefetch]);
         const std::uint32_t k = arriving[i];
         const Index j = target[k];
         float w = weight[k];
@@ -115,7 +119,7 @@ class MatrixProjection final : public ProjectionBase {
     const std::size_t stride = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
     const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
     // Room for the largest possible step: every spike in flight delivering a largest group.
-    const std::size_t bound = window_spikes_ * largest_group_ + kBlock;
+    const std::size_t bound = window_spikes_ * largest_group_ + kBlock + kPrefetch;
     if (arriving_.size() < bound) arriving_.resize(bound);
     std::uint32_t* __restrict out = arriving_.data();
     std::size_t count = 0;
@@ -253,6 +257,7 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
+  static constexpr std::size_t kPrefetch = 32;  // arrivals between a prefetch and its use
   static_assert(kBlock == 16, "write_consecutive spells out one block");
 
   SynapseMatrix matrix_;
@@ -265,7 +270,7 @@ class MatrixProjection final : public ProjectionBase {
   static constexpr Step kNotYet = INT64_MIN;
   Step first_step_ = kNotYet;
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
-  std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with a block of slack
+  std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with slack
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot, static mode
   std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target, static mode
