@@ -1,5 +1,7 @@
 #include "neuroshard/models/weight_normalisation.hpp"
 
+#include <vector>
+
 #include "neuroshard/core/error.hpp"
 
 namespace neuroshard::models {
@@ -11,15 +13,17 @@ double incoming_sum(const SynapseMatrix& matrix, Index target) {
   return sum;
 }
 
+// One pass over the weights in storage order (rows by source) instead of one column at a time:
+// each target still receives its terms in increasing source order, as incoming_sum adds them, so
+// the sums are the same numbers, read contiguously.
 void normalise_incoming(SynapseMatrix& matrix, double total) {
   require_positive("normalisation total", total);
-  auto w = matrix.weights();
-  for (Index j = 0; j < matrix.targets(); ++j) {
-    const double sum = incoming_sum(matrix, j);
-    if (sum <= 0.0) continue;  // a neuron with no input weight has nothing to scale
-    const double scale = total / sum;
-    for (std::uint32_t k : matrix.column(j)) w[k] = static_cast<float>(w[k] * scale);
-  }
+  const auto w = matrix.weights();
+  const auto target = matrix.target_ids();
+  std::vector<double> scale(matrix.targets(), 0.0);
+  for (std::size_t k = 0; k < w.size(); ++k) scale[target[k]] += w[k];
+  for (double& s : scale) s = s <= 0.0 ? 1.0 : total / s;  // a neuron with no input weight has nothing to scale
+  for (std::size_t k = 0; k < w.size(); ++k) w[k] = static_cast<float>(w[k] * scale[target[k]]);
 }
 
 }  // namespace neuroshard::models

@@ -55,7 +55,10 @@ class TraceStdp {
     last_post_.assign(m.targets(), kNever);
     w_min_ = static_cast<float>(p_.w_min);
     w_max_ = static_cast<float>(p_.w_max);
-    pre_increment_.assign(m.targets(), 0.f);
+    pre_increment_.assign(m.targets(), 0.f);  // = the table's last entry, as for a target that never spiked
+    recent_.clear();
+    recent_.reserve(m.targets());
+    is_recent_.assign(m.targets(), 0);
   }
 
   // The pre-synaptic update of one step: w = clip(w + sign * nu_pre * post1 of the target).
@@ -66,16 +69,27 @@ class TraceStdp {
   };
 
   // Before the arrivals of a step: the pre-term increment of every target, sign * nu_pre * post1
-  // decayed to now, read from a table of those products. Branch-free (the tables end in a zero
-  // that every elapsed time beyond them maps to), so the loop vectorises with gathers.
+  // decayed to now, read from a table of those products that ends in a zero. Only the targets
+  // that spiked within the table's length are read again; every other target's increment is that
+  // zero, set when it left them.
   PreUpdate begin_step(SynapseMatrix&, const StepContext& ctx) {
     if (ctx.step - epoch_ > kRebaseAfter) rebase(ctx.step);
     const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
     const float* __restrict table = pre_increment_table_.data();
     const Step* __restrict last_post = last_post_.data();
     float* __restrict increment = pre_increment_.data();
-    for (std::size_t j = 0; j < last_post_.size(); ++j)
-      increment[j] = table[std::min(ctx.step - last_post[j], last_entry)];
+    for (std::size_t i = 0; i < recent_.size();) {
+      const Index j = recent_[i];
+      const Step elapsed = std::min(ctx.step - last_post[j], last_entry);
+      increment[j] = table[elapsed];
+      if (elapsed == last_entry) {
+        is_recent_[j] = 0;
+        recent_[i] = recent_.back();
+        recent_.pop_back();
+      } else {
+        ++i;
+      }
+    }
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
@@ -93,6 +107,10 @@ class TraceStdp {
       }
     }
     last_post_[j] = t;
+    if (!is_recent_[j]) {
+      is_recent_[j] = 1;
+      recent_.push_back(j);
+    }
   }
 
   // Trace values now, for inspection and tests.
@@ -141,6 +159,8 @@ class TraceStdp {
   std::vector<std::uint32_t> group_of_synapse_;
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
+  std::vector<Index> recent_;         // targets that spiked less than the increment table's length ago
+  std::vector<std::uint8_t> is_recent_;
 };
 
 static_assert(PlasticityRule<TraceStdp>);
