@@ -61,7 +61,6 @@ class MatrixProjection final : public ProjectionBase {
 
   void deliver_pre(const StepContext& ctx) override {
     if (first_step_ == kNotYet) first_step_ = ctx.step;
-    track_window(source_.spikes().size());
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
     if (static_weights_mode_)
@@ -82,12 +81,13 @@ class MatrixProjection final : public ProjectionBase {
   // summed in emission order (oldest spike first, then the order of the source's spike list,
   // then the order of the source's row) and the sum is added to the target's port.
   //
-  // Learning mode finds the arrivals of each step in the source's spike queue (a spike emitted
-  // d steps ago delivers its delay group d), so the plasticity rule sees each arrival and the
-  // weight it delivers is the weight at arrival.
+  // Learning mode keeps the source spikes of the last max_delay steps in flight, oldest first (a
+  // spike emitted d steps ago delivers its delay group d), so the plasticity rule sees each
+  // arrival and the weight it delivers is the weight at arrival.
   void deliver_learning(const StepContext& ctx) {
     float* __restrict arrivals = arrivals_.data();
-    if (window_spikes_ > 0) {  // else nothing is in flight
+    admit_spikes(ctx.step);
+    if (in_flight_head_ < in_flight_.size()) {  // else nothing is in flight
       auto update = rule_.begin_step(matrix_, ctx);
       const std::size_t count = collect_arrivals(ctx.step);
       float* __restrict weight = matrix_.weights().data();
@@ -115,23 +115,19 @@ class MatrixProjection final : public ProjectionBase {
   // of short, unpredictable per-group loops: each group is written as a fixed block of
   // consecutive ids and the list advances by the group's size.
   std::size_t collect_arrivals(Step now) {
-    const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
-    const std::size_t stride = static_cast<std::size_t>(matrix_.max_delay_steps()) + 1;
     const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
     // Room for the largest possible step: every spike in flight delivering a largest group.
-    const std::size_t bound = window_spikes_ * largest_group_ + kBlock + kPrefetch;
+    const std::size_t bound = (in_flight_.size() - in_flight_head_) * largest_group_ + kBlock + kPrefetch;
     if (arriving_.size() < bound) arriving_.resize(bound);
     std::uint32_t* __restrict out = arriving_.data();
     std::size_t count = 0;
-    SpikeHistory::Cursor emitted(source_.history(), now - reach);
-    for (Step d = reach; d >= 0; --d, emitted.forward()) {
-      for (Index s : emitted.spikes()) {
-        const std::size_t g = static_cast<std::size_t>(s) * stride + static_cast<std::size_t>(d);
-        const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
-        rule_.on_arrival(g, now);
-        write_consecutive(out + count, first, size);
-        count += size;
-      }
+    const InFlight* __restrict flight = in_flight_.data();
+    for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i) {
+      const std::size_t g = static_cast<std::size_t>(flight[i].group_at_zero + now);
+      const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
+      rule_.on_arrival(g, now);
+      write_consecutive(out + count, first, size);
+      count += size;
     }
     return count;
   }
@@ -205,9 +201,28 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
+  // Learning mode: this step's spikes join those in flight, which drop out max_delay steps after
+  // their emission (the list is compacted once its dropped head outweighs what is left).
+  void admit_spikes(Step now) {
+    const Step max_delay = matrix_.max_delay_steps();
+    while (in_flight_head_ < in_flight_.size() && now - in_flight_[in_flight_head_].emitted > max_delay) ++in_flight_head_;
+    if (in_flight_head_ == in_flight_.size()) {
+      in_flight_.clear();
+      in_flight_head_ = 0;
+    } else if (in_flight_head_ >= 1024 && 2 * in_flight_head_ >= in_flight_.size()) {
+      in_flight_.erase(in_flight_.begin(), in_flight_.begin() + static_cast<std::ptrdiff_t>(in_flight_head_));
+      in_flight_head_ = 0;
+    }
+    fly(source_.spikes(), now);
+  }
+  void fly(std::span<const Index> spikes, Step emitted) {
+    const Step stride = matrix_.max_delay_steps() + 1;
+    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted});
+  }
+
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
-  // Learning mode keeps none (it reads the spike queue); static mode receives the synapses of the
-  // last max_delay steps' spikes that arrive from `now` on, oldest spike first.
+  // Learning mode receives the spikes of the last max_delay steps as in flight; static mode the
+  // synapses of those spikes that arrive from `now` on, oldest spike first.
   void switch_mode(Step now, bool to_static) {
     if (to_static) {
       if (ring_.empty()) allocate_ring();
@@ -221,9 +236,13 @@ class MatrixProjection final : public ProjectionBase {
           for (std::uint32_t k = from; k < matrix_.row_end(s); ++k)
             ++arrival_count_[static_cast<std::size_t>(now - age + delay[k]) & ring_mask_];
         }
+      in_flight_.clear();
+      in_flight_head_ = 0;
     } else {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
+      const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
+      for (Step age = reach; age >= 1; --age) fly(source_.history().at(now - age), now - age);
     }
     static_weights_mode_ = to_static;
   }
@@ -242,14 +261,6 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
-  // Counts the source spikes of the last max_delay + 1 steps (the spikes in flight), given this step's.
-  void track_window(std::size_t spikes_now) {
-    std::size_t& oldest = window_[window_slot_];
-    window_spikes_ += spikes_now - oldest;
-    oldest = spikes_now;
-    window_slot_ = window_slot_ + 1 == window_.size() ? 0 : window_slot_ + 1;
-  }
-
   static std::size_t largest_group_of(const SynapseMatrix& m) {
     std::size_t largest = 0;
     for (std::size_t g = 0; g < m.groups(); ++g) largest = std::max<std::size_t>(largest, m.group_boundary(g + 1) - m.group_boundary(g));
@@ -263,8 +274,15 @@ class MatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   Rule rule_;
   bool static_weights_mode_ = false;
-  std::vector<std::size_t> window_ = std::vector<std::size_t>(static_cast<std::size_t>(matrix_.max_delay_steps()) + 1, 0);
-  std::size_t window_slot_ = 0, window_spikes_ = 0;  // the slot of the oldest step; spikes in the window
+  // Learning mode: the source spikes in flight from in_flight_head_ on, oldest first. A spike of
+  // source s emitted at step t is kept as s * (max_delay + 1) - t: the delay group it delivers at
+  // step `now` is that plus now.
+  struct InFlight {
+    Step group_at_zero;
+    Step emitted;
+  };
+  std::vector<InFlight> in_flight_;
+  std::size_t in_flight_head_ = 0;
   std::size_t largest_group_ = largest_group_of(matrix_);
   // The first step this projection delivered: spikes emitted before it existed never arrive.
   static constexpr Step kNotYet = INT64_MIN;
