@@ -122,7 +122,8 @@ class MatrixProjection final : public ProjectionBase {
     std::uint32_t* __restrict out = arriving_.data();
     std::size_t count = 0;
     const InFlight* __restrict flight = in_flight_.data();
-    for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i) {
+    const std::size_t end = in_flight_.size();
+    for (std::size_t i = in_flight_head_; i < end; ++i) {
       const std::size_t g = static_cast<std::size_t>(flight[i].group_at_zero + now);
       const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
       rule_.on_arrival(g, now);

@@ -78,18 +78,20 @@ class TraceStdp {
     const float* __restrict table = pre_increment_table_.data();
     const Step* __restrict last_post = last_post_.data();
     float* __restrict increment = pre_increment_.data();
-    for (std::size_t i = 0; i < recent_.size();) {
-      const Index j = recent_[i];
+    Index* __restrict recent = recent_.data();
+    std::size_t count = recent_.size();
+    for (std::size_t i = 0; i < count;) {
+      const Index j = recent[i];
       const Step elapsed = std::min(ctx.step - last_post[j], last_entry);
       increment[j] = table[elapsed];
-      if (elapsed == last_entry) {
+      if (elapsed == last_entry) {  // its increment stays this zero until it spikes again
         is_recent_[j] = 0;
-        recent_[i] = recent_.back();
-        recent_.pop_back();
+        recent[i] = recent[--count];
       } else {
         ++i;
       }
     }
+    recent_.resize(count);
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
