@@ -3,18 +3,10 @@
 // reaching one excitatory neuron (the 784 x 400 plastic projection); the recurrent E->I and I->E
 // deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
-#include <fmt/format.h>
 
 #include "reference_expert_network.hpp"
 
 namespace {
-
-// The 25 consecutive frames of one training block (every tenth summer frame from images-00210).
-std::vector<std::vector<float>> block_rates() {
-  std::vector<std::vector<float>> block;
-  for (int i = 0; i < 25; ++i) block.push_back(neuroshard::bench::nordland_rates(fmt::format("images-{:05d}.png", 210 + 10 * i)));
-  return block;
-}
 
 // Presents `images` in turn, one per iteration (a single image: the same one every time).
 void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images) {
@@ -45,7 +37,7 @@ void BM_TrainPresentation(benchmark::State& state) { present(state, true, {neuro
 void BM_TestPresentation(benchmark::State& state) { present(state, false, {neuroshard::bench::nordland_rates()}); }
 // Training as an expert sees it: the block's 25 places in order, epoch after epoch (fewer spikes
 // per presentation than one image shown again and again, whose winners keep winning).
-void BM_TrainBlock(benchmark::State& state) { present(state, true, block_rates()); }
+void BM_TrainBlock(benchmark::State& state) { present(state, true, neuroshard::bench::block_rates()); }
 
 BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);

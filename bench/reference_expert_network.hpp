@@ -1,6 +1,7 @@
 #pragma once
 // The reference expert as benchmarks build it: real image rates, reference constants.
 #include <neuroshard/models/all.hpp>
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,6 +20,13 @@ inline std::vector<float> nordland_rates(const std::string& name = "images-05000
   std::vector<float> rates;
   for (int i = 0; i < 784; ++i) rates.push_back(image.data[i] / 4.f);
   return rates;
+}
+
+// The 25 frames of one training block: every tenth summer frame from images-00210 on.
+inline std::vector<std::vector<float>> block_rates() {
+  std::vector<std::vector<float>> block;
+  for (int i = 0; i < 25; ++i) block.push_back(nordland_rates(fmt::format("images-{:05d}.png", 210 + 10 * i)));
+  return block;
 }
 
 struct ReferenceExpert {
