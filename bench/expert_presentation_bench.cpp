@@ -1,7 +1,7 @@
 // One reference expert presented one real Nordland image (350 ms image + 150 ms rest, dt 0.1 ms)
-// on one core, with STDP on (training) and off (test), and trained on a block of 25 images. A synaptic event is one input spike
-// reaching one excitatory neuron (the 784 x 400 plastic projection); the recurrent E->I and I->E
-// deliveries are reported separately as recurrent_events.
+// on one core, with STDP on (training) and off (test), and trained on a block of 25 images. A
+// synaptic event is one input spike reaching one excitatory neuron (the 784 x 400 plastic
+// projection); the recurrent E->I and I->E deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
 
 #include "reference_expert_network.hpp"

@@ -6,7 +6,6 @@
 // Instruction counts are stable where timings on a shared machine are not.
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 

@@ -206,7 +206,8 @@ class MatrixProjection final : public ProjectionBase {
   // their emission (the list is compacted once its dropped head outweighs what is left).
   void admit_spikes(Step now) {
     const Step max_delay = matrix_.max_delay_steps();
-    while (in_flight_head_ < in_flight_.size() && now - in_flight_[in_flight_head_].emitted > max_delay) ++in_flight_head_;
+    while (in_flight_head_ < in_flight_.size() && now - in_flight_[in_flight_head_].emitted > max_delay)
+      ++in_flight_head_;
     if (in_flight_head_ == in_flight_.size()) {
       in_flight_.clear();
       in_flight_head_ = 0;
@@ -214,9 +215,9 @@ class MatrixProjection final : public ProjectionBase {
       in_flight_.erase(in_flight_.begin(), in_flight_.begin() + static_cast<std::ptrdiff_t>(in_flight_head_));
       in_flight_head_ = 0;
     }
-    fly(source_.spikes(), now);
+    add_in_flight(source_.spikes(), now);
   }
-  void fly(std::span<const Index> spikes, Step emitted) {
+  void add_in_flight(std::span<const Index> spikes, Step emitted) {
     const Step stride = matrix_.max_delay_steps() + 1;
     for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted});
   }
@@ -243,7 +244,7 @@ class MatrixProjection final : public ProjectionBase {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
-      for (Step age = reach; age >= 1; --age) fly(source_.history().at(now - age), now - age);
+      for (Step age = reach; age >= 1; --age) add_in_flight(source_.history().at(now - age), now - age);
     }
     static_weights_mode_ = to_static;
   }
