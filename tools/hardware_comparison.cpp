@@ -177,9 +177,10 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
 
   const std::size_t energy_queries = std::min(options.energy_queries, queries);
   if (energy_queries > 0) {
-    spdlog::info("pricing the first {} queries on {} ({} experts, operations counted)", energy_queries, profile.name,
-                 experts);
-    hw::measure_queries(comparison.report, std::span(rates).first(energy_queries), schedule, config.seed + 1);
+    spdlog::info("pricing the first {} queries of the {} model on {} ({} experts, operations counted)", energy_queries,
+                 hw::backend_name(options.priced), profile.name, experts);
+    hw::measure_queries(comparison.report, std::span(rates).first(energy_queries), schedule, config.seed + 1,
+                        options.priced);
   }
 
   for (std::size_t b = 0; b < runs.size(); ++b) {
@@ -231,7 +232,8 @@ nlohmann::ordered_json HardwareComparison::to_json() const {
                              {"backends", backends}};
   if (report.queries) {
     const hw::CostReport& c = *report.queries;
-    out["energy"] = {{"queries_priced", c.queries},
+    out["energy"] = {{"model", hw::backend_name(report.queries_backend)},
+                     {"queries_priced", c.queries},
                      {"dynamic_energy_per_query_j", c.per_query(c.dynamic_energy_j())},
                      {"static_energy_per_query_j", c.per_query(c.static_energy_j())},
                      {"total_energy_per_query_j", c.per_query(c.total_energy_j())},
@@ -249,16 +251,16 @@ std::string HardwareComparison::to_table() const {
   for (const auto& a : answers) {
     const auto& e = a.result.evaluation;
     std::string energy = "-";
-    if (a.backend == hw::Backend::FixedCurrent && report.queries)
+    if (a.backend == report.queries_backend && a.draw == 0 && report.queries)
       energy = fmt::format("{:.1f} uJ", 1e6 * report.queries->per_query(report.queries->dynamic_energy_j()));
     out += fmt::format("{:<54} {:>7.1f}% {:>7.1f}% {:>8.3f} {:>9.1f}% {:>12.0f} {:>14}\n", a.result.method,
                        100 * e.p_at_100r, 100 * e.recall_at(5), e.pr_auc, 100 * a.agreement, a.spikes_per_query, energy);
   }
   if (report.queries) {
     const hw::CostReport& c = *report.queries;
-    out += fmt::format("energy per query over the first {} queries: {:.1f} uJ dynamic, {:.1f} uJ with static power; "
-                       "{:.2f} ms per query on chip\n",
-                       c.queries, 1e6 * c.per_query(c.dynamic_energy_j()), 1e6 * c.per_query(c.total_energy_j()),
+    out += fmt::format("energy per query of the {} model over the first {} queries: {:.1f} uJ dynamic, {:.1f} uJ with "
+                       "static power; {:.2f} ms per query on chip\n",
+                       hw::backend_name(report.queries_backend), c.queries, 1e6 * c.per_query(c.dynamic_energy_j()), 1e6 * c.per_query(c.total_energy_j()),
                        1e3 * c.per_query(c.latency_s()));
   }
   out += fmt::format("agreement: queries whose predicted place equals that of {}\n", answers.front().result.method);

@@ -32,6 +32,7 @@ struct ComparisonOptions {
   // agreement with the first backend is the noise floor every other agreement is read against.
   bool noise_floor = false;
   std::size_t energy_queries = 100;  // the first queries, run once more with operations counted
+  hw::Backend priced = hw::Backend::FixedCurrent;  // the fixed-point model those queries run on
   unsigned threads = 0;
   std::filesystem::path counts_folder;  // per expert and backend answers, kept for resuming
   std::function<void(std::size_t done, std::size_t total)> progress;

@@ -93,6 +93,11 @@ void run_compare(const HwOptions& options) {
   comparison_options.backends = {hw::Backend::FloatConductance};
   if (options.with_current) comparison_options.backends.push_back(hw::Backend::FloatCurrent);
   comparison_options.backends.push_back(hw::Backend::FixedCurrent);
+  if (profile.neurons.programmable_neurons) {
+    // Programmable neurons run the conductance equations themselves: no mapping, the faithful form.
+    comparison_options.backends.push_back(hw::Backend::FixedConductance);
+    comparison_options.priced = hw::Backend::FixedConductance;
+  }
   comparison_options.noise_floor = options.noise_floor;
   comparison_options.energy_queries = options.energy_queries;
   comparison_options.threads = config.threads;

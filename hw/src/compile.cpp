@@ -36,12 +36,16 @@ HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourcePro
     auto& c = report.experts[i];
     const auto& core_of = report.allocation.partitions[i].core_of[c.graph.population_index("exc")];
     c.forms.fixed = quantise(c.forms.current, profile, options.quantiser, core_of);
+    if (profile.neurons.programmable_neurons)
+      c.forms.fixed_conductance = quantise_conductance(c.forms.reference, c.forms.current, profile, options.quantiser);
   }
   return report;
 }
 
 const CostReport& measure_queries(HardwareReport& report, std::span<const std::vector<float>> query_rates,
-                                  const PresentationSchedule& schedule, std::uint64_t seed) {
+                                  const PresentationSchedule& schedule, std::uint64_t seed, Backend backend) {
+  if (backend != Backend::FixedCurrent && backend != Backend::FixedConductance)
+    fail_parameter("measure_queries: only the fixed-point models run on cores, not '{}'", backend_name(backend));
   if (query_rates.empty()) fail_parameter("measure_queries: needs at least one query");
   std::vector<std::vector<ActivityRecord>> per_expert;
   for (std::size_t i = 0; i < report.experts.size(); ++i) {
@@ -49,7 +53,7 @@ const CostReport& measure_queries(HardwareReport& report, std::span<const std::v
     const auto spikes = poisson_presentations(query_rates, schedule, c.forms.current.dt_ms, seed);
     const OperationCounting counting{c.graph, report.allocation, i, report.profile};
     per_expert.push_back(
-        run_presentations(c.forms, Backend::FixedCurrent, spikes, query_rates.size(), schedule, &counting).activity);
+        run_presentations(c.forms, backend, spikes, query_rates.size(), schedule, &counting).activity);
   }
   // Experts run side by side within a query; queries follow one another.
   ActivityRecord all;
@@ -62,6 +66,7 @@ const CostReport& measure_queries(HardwareReport& report, std::span<const std::v
     all.counts.steps = steps;
     all.step_busy_ns.insert(all.step_busy_ns.end(), query.step_busy_ns.begin(), query.step_busy_ns.end());
   }
+  report.queries_backend = backend;
   report.queries = price(all, report.profile, report.allocation.chips, tiles_in_use(report.allocation), query_rates.size());
   return *report.queries;
 }
@@ -74,11 +79,15 @@ nlohmann::json HardwareReport::to_json() const {
                             {"inputs", c.forms.reference.inputs()},
                             {"excitatory", c.forms.reference.excitatory_size()},
                             {"mapping", c.forms.current.report.to_json()},
-                            {"quantisation", c.forms.fixed.report.to_json()}});
+                            {"quantisation", c.forms.fixed.report.to_json()},
+                            {"conductance_quantisation", c.forms.fixed_conductance
+                                                             ? c.forms.fixed_conductance->report.to_json()
+                                                             : json(nullptr)}});
   json out{{"profile", profile.to_json()},
            {"experts", experts_json},
            {"allocation", allocation.to_json()},
-           {"queries", queries ? queries->to_json() : json(nullptr)}};
+           {"queries", queries ? queries->to_json() : json(nullptr)},
+           {"queries_model", queries ? json(backend_name(queries_backend)) : json(nullptr)}};
   return out;
 }
 
@@ -98,11 +107,23 @@ std::string HardwareReport::to_table() const {
     for (const auto& g : q.groups)
       out += fmt::format("{}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed\n", g.name, g.exponent,
                          g.weight_bits, g.relative_rms_error, g.zeroed);
+    if (const auto& fc = experts.front().forms.fixed_conductance) {
+      out += "conductance model (programmable neurons):\n";
+      for (const auto& p : fc->report.populations)
+        out += fmt::format("  {}: {:.0f} units/mV, 2^{} units per leak conductance, dge {} dgi {}, dt/tau_m {} / 2^{} "
+                           "({:+.4f} %), {} substeps, {} thresholds\n",
+                           p.name, p.scale_per_mv, p.conductance_shift, p.dge, p.dgi, p.membrane_multiplier,
+                           p.membrane_shift, 100 * p.membrane_relative_error, p.substeps, p.distinct_thresholds);
+      for (const auto& g : fc->report.groups)
+        out += fmt::format("  {}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed\n", g.name,
+                           g.exponent, g.weight_bits, g.relative_rms_error, g.zeroed);
+    }
     out += "\n";
   }
   out += allocation.to_table();
   if (queries) {
     out += "\n";
+    out += fmt::format("operations counted on the {} model\n", backend_name(queries_backend));
     out += queries->to_table();
   }
   return out;

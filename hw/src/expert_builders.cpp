@@ -4,6 +4,7 @@
 
 #include "neuroshard/hw/current_compartment.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
+#include "neuroshard/hw/fixed_conductance_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/models/connectivity.hpp"
 #include "neuroshard/models/lif_cond.hpp"
@@ -31,6 +32,7 @@ const char* backend_name(Backend backend) {
     case Backend::FloatConductance: return "float_conductance";
     case Backend::FloatCurrent: return "float_current";
     case Backend::FixedCurrent: return "fixed_current";
+    case Backend::FixedConductance: return "fixed_conductance";
   }
   return "unknown";
 }
@@ -71,10 +73,27 @@ ExpertPopulations build_fixed_expert(Partition& partition, PopulationBase& input
   return {exc, inh, projection};
 }
 
+ExpertPopulations build_fixed_conductance_expert(Partition& partition, PopulationBase& input,
+                                                 const FixedConductanceExpert& e) {
+  require_step(partition, e.dt_ms, "fixed-point conductance");
+  require_inputs(input, e.inputs());
+  auto& exc = partition.add_population<FixedConductanceCompartment>("exc", e.excitatory_size(), e.excitatory);
+  auto& inh = partition.add_population<FixedConductanceCompartment>("inh", e.excitatory_size(), e.inhibitory);
+  auto& projection = partition.connect(input, exc, "ge", e.input);
+  partition.connect(exc, inh, "ge", e.excitatory_to_inhibitory);
+  partition.connect(inh, exc, "gi", e.inhibitory_to_excitatory);
+  return {exc, inh, projection};
+}
+
 ExpertPopulations build_expert(Partition& partition, PopulationBase& input, const ExpertForms& e, Backend backend) {
   switch (backend) {
     case Backend::FloatConductance: return build_conductance_expert(partition, input, e.reference);
     case Backend::FloatCurrent: return build_current_expert(partition, input, e.current);
+    case Backend::FixedConductance:
+      if (!e.fixed_conductance)
+        fail_parameter("expert '{}' has no fixed-point conductance model: it needs a profile with programmable neurons",
+                       e.reference.name);
+      return build_fixed_conductance_expert(partition, input, *e.fixed_conductance);
     case Backend::FixedCurrent: break;
   }
   return build_fixed_expert(partition, input, e.fixed);

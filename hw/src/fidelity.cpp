@@ -101,6 +101,11 @@ FidelityReport measure_fidelity(const ExpertForms& expert, std::span<const std::
   r.noise_floor = compare_counts("float_conductance", c, "float_conductance'", again.excitatory_counts, labels);
   r.current_noise_floor = compare_counts("float_current", current.excitatory_counts, "float_current'",
                                          current_again.excitatory_counts, labels);
+  if (expert.fixed_conductance) {
+    const auto fixed_conductance = run_presentations(expert, Backend::FixedConductance, spikes, rates.size(), schedule);
+    r.conductance_quantisation = compare_counts("float_conductance", c, "fixed_conductance",
+                                                fixed_conductance.excitatory_counts, labels);
+  }
   return r;
 }
 
@@ -122,16 +127,20 @@ nlohmann::json FidelityReport::to_json() const {
           {"quantisation", quantisation.to_json()},
           {"end_to_end", end_to_end.to_json()},
           {"noise_floor", noise_floor.to_json()},
-          {"current_noise_floor", current_noise_floor.to_json()}};
+          {"current_noise_floor", current_noise_floor.to_json()},
+          {"conductance_quantisation", conductance_quantisation ? conductance_quantisation->to_json() : nlohmann::json()}};
 }
 
 std::string FidelityReport::to_table() const {
   std::string out = fmt::format("{:<13} {:<18} {:<19} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>8}\n", "effect",
                                 "reference", "candidate", "corr", "p-corr", "winner", "score r", "best", "ref spk",
                                 "cand spk");
-  const std::pair<const char*, const CountComparison*> rows[] = {
-      {"mapping", &mapping}, {"quantisation", &quantisation}, {"end to end", &end_to_end}, {"noise floor", &noise_floor},
-      {"noise floor", &current_noise_floor}};
+  std::vector<std::pair<const char*, const CountComparison*>> rows{{"mapping", &mapping},
+                                                                   {"quantisation", &quantisation},
+                                                                   {"end to end", &end_to_end},
+                                                                   {"noise floor", &noise_floor},
+                                                                   {"noise floor", &current_noise_floor}};
+  if (conductance_quantisation) rows.push_back({"quantisation", &*conductance_quantisation});
   for (const auto& [name, c] : rows)
     out += fmt::format("{:<13} {:<18} {:<19} {:>7.4f} {:>7.4f} {:>7.2f} {:>7.4f} {:>7.2f} {:>8} {:>8}\n", name,
                        c->reference, c->candidate, c->correlation, c->mean_presentation_correlation, c->winner_agreement,

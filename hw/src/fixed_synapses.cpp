@@ -7,17 +7,27 @@
 #include "neuroshard/core/synapse_matrix.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
+#include "neuroshard/hw/fixed_conductance_compartment.hpp"
 
 namespace neuroshard::hw {
 
 namespace {
 
+// The integer dendritic accumulator the site's port names: a current compartment has one, a
+// conductance compartment one per channel.
 std::int32_t* accumulator_of(const ProjectionSite& site) {
-  auto* fixed = dynamic_cast<Population<FixedCompartment>*>(&site.target);
-  if (fixed == nullptr)
-    fail_parameter("projection {} -> {}: integer synapses need a '{}' target, but '{}' is '{}'", site.source.name(),
-                   site.target.name(), FixedCompartment::name, site.target.name(), site.target.model_name());
-  return FixedCompartment::integer_port(fixed->state());
+  if (auto* current = dynamic_cast<Population<FixedCompartment>*>(&site.target))
+    return FixedCompartment::integer_port(current->state());
+  if (auto* conductance = dynamic_cast<Population<FixedConductanceCompartment>*>(&site.target)) {
+    const auto& ports = FixedConductanceCompartment::ports;
+    for (std::size_t k = 0; k < ports.size(); ++k)
+      if (ports[k] == site.port) return FixedConductanceCompartment::integer_port(conductance->state(), k);
+    fail_parameter("projection {} -> {}: '{}' has no port '{}' (ports: ge, gi)", site.source.name(), site.target.name(),
+                   site.target.name(), site.port);
+  }
+  fail_parameter("projection {} -> {}: integer synapses need a '{}' or '{}' target, but '{}' is '{}'",
+                 site.source.name(), site.target.name(), FixedCompartment::name, FixedConductanceCompartment::name,
+                 site.target.name(), site.target.model_name());
 }
 
 void require_exponent(const ProjectionSite& site, int exponent) {

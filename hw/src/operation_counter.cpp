@@ -6,6 +6,7 @@
 
 #include "neuroshard/core/population.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
+#include "neuroshard/hw/fixed_conductance_compartment.hpp"
 
 namespace neuroshard::hw {
 
@@ -88,8 +89,12 @@ OperationCounter::OperationCounter(const Partition& partition, const NetworkGrap
     s.core_of.assign(gp.size, -1);
     for (std::size_t i = 0; i < gp.size; ++i)
       if (pa.core_of[p][i] >= 0) s.core_of[i] = std::int32_t(local.at(pa.core_of[p][i]));
-    const auto* fixed = dynamic_cast<const Population<FixedCompartment>*>(s.population);
-    s.active = fixed ? &fixed->state().active : nullptr;
+    if (const auto* current = dynamic_cast<const Population<FixedCompartment>*>(s.population)) {
+      s.active = &current->state().active;
+    } else if (const auto* conductance = dynamic_cast<const Population<FixedConductanceCompartment>*>(s.population)) {
+      s.active = &conductance->state().active;
+      s.updates_per_step = std::uint32_t(conductance->constants().substeps);  // the program runs once per substep
+    }
     // Per neuron: synapses per destination core.
     std::vector<std::map<std::uint32_t, std::uint32_t>> per_core(gp.size);
     for (const auto& group : graph.groups) {
@@ -135,7 +140,7 @@ void OperationCounter::record() {
     if (s.external) continue;
     for (std::size_t i = 0; i < s.core_of.size(); ++i) {
       const bool active = s.active == nullptr || (*s.active)[i] != 0;  // float models: every update counts as active
-      ++(active ? step_active_ : step_inactive_)[std::size_t(s.core_of[i])];
+      (active ? step_active_ : step_inactive_)[std::size_t(s.core_of[i])] += s.updates_per_step;
     }
   }
   double busiest = step_message_ns_[cores_];

@@ -8,13 +8,11 @@
 
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/threshold_clustering.hpp"
+#include "weight_groups.hpp"
 
 namespace neuroshard::hw {
 
 namespace {
-
-constexpr std::int32_t kMantissaMagnitude = 255;
-constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights
 
 std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
 
@@ -46,59 +44,6 @@ double choose_scale(std::vector<ScaleLimit> limits, double v_min_mv, bool v_min_
 
 double safe_ratio(double limit, double magnitude) {
   return magnitude > 0 ? limit / magnitude : std::numeric_limits<double>::infinity();
-}
-
-struct QuantisedGroup {
-  std::vector<std::int32_t> mantissas;
-  int exponent = 0;
-  GroupQuantisation report;
-};
-
-// One synapse group's weights (in u units) -> mantissas sharing one exponent.
-QuantisedGroup quantise_group(std::string name, std::span<const double> units, double scale_per_mv, int weight_bits,
-                              WeightRounding rounding) {
-  QuantisedGroup g;
-  GroupQuantisation& r = g.report;
-  r.name = std::move(name);
-  r.weight_bits = weight_bits;
-  double max_abs = 0;
-  bool positive = false, negative = false;
-  for (double x : units) {
-    max_abs = std::max(max_abs, std::abs(x));
-    positive |= x > 0;
-    negative |= x < 0;
-  }
-  const bool mixed = positive && negative;
-  r.sign_mode = mixed ? "mixed" : negative ? "inhibitory" : "excitatory";
-  const int dropped = 8 - weight_bits + (mixed ? 1 : 0);
-  const std::int32_t step = std::int32_t{1} << std::max(0, dropped);
-  const std::int32_t max_mantissa = (kMantissaMagnitude / step) * step;
-
-  int e = kLowestUsefulExponent;
-  const auto mantissa_of = [&](double x, int exponent) {
-    return std::int32_t(round_weight(x / std::ldexp(1.0, fixed::kActivationShift + exponent) / step, rounding)) * step;
-  };
-  while (e < fixed::kWeightExponentMax && std::abs(mantissa_of(max_abs, e)) > max_mantissa) ++e;
-  g.exponent = r.exponent = e;
-  r.unit_mv_per_step = std::ldexp(1.0, fixed::kActivationShift + e) / scale_per_mv;
-
-  double sum_sq_error = 0, sum_sq = 0;
-  g.mantissas.reserve(units.size());
-  for (double x : units) {
-    std::int32_t m = mantissa_of(x, e);
-    if (std::abs(m) > max_mantissa) {
-      m = m > 0 ? max_mantissa : -max_mantissa;
-      ++r.clipped;
-    }
-    if (m == 0 && x != 0) ++r.zeroed;
-    g.mantissas.push_back(m);
-    const double error = (fixed::scaled_weight(m, e) - x) / scale_per_mv;
-    r.max_abs_error_mv_per_step = std::max(r.max_abs_error_mv_per_step, std::abs(error));
-    sum_sq_error += error * error;
-    sum_sq += (x / scale_per_mv) * (x / scale_per_mv);
-  }
-  r.relative_rms_error = sum_sq > 0 ? std::sqrt(sum_sq_error / sum_sq) : 0.0;
-  return g;
 }
 
 void quantise_decays(double du, double dv, FixedCompartment::Parameters& p, PopulationQuantisation& r) {
@@ -181,16 +126,6 @@ void quantise_thresholds(const std::vector<double>& thresholds_mv, double scale,
   }
   q.mean_abs_error_mv = sum / double(mantissas.size());
   p.threshold_mantissas = std::move(mantissas);
-}
-
-std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int exponent, std::size_t rows, std::size_t cols) {
-  std::int64_t worst = 0;
-  for (std::size_t j = 0; j < cols; ++j) {
-    std::int64_t sum = 0;
-    for (std::size_t i = 0; i < rows; ++i) sum += std::abs(fixed::scaled_weight(mantissas[i * cols + j], exponent));
-    worst = std::max(worst, sum);
-  }
-  return worst;
 }
 
 }  // namespace
@@ -314,6 +249,20 @@ FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, con
   return f;
 }
 
+nlohmann::json GroupQuantisation::to_json() const {
+  return nlohmann::json({{"name", name},
+                           {"exponent", exponent},
+                           {"weight_bits", weight_bits},
+                           {"sign_mode", sign_mode},
+                           {"unit", unit},
+                           {"unit_mv_per_step", unit_mv_per_step},
+                           {"max_abs_error_mv_per_step", max_abs_error_mv_per_step},
+                           {"relative_rms_error", relative_rms_error},
+                           {"zeroed", zeroed},
+                           {"clipped", clipped},
+                           {"worst_case_step_input", worst_case_step_input}});
+}
+
 nlohmann::json QuantisationReport::to_json() const {
   using nlohmann::json;
   json populations_json = json::array(), groups_json = json::array();
@@ -342,17 +291,7 @@ nlohmann::json QuantisationReport::to_json() const {
            {"max_abs_error_mv", t.max_abs_error_mv},
            {"mean_abs_error_mv", t.mean_abs_error_mv}}}});
   }
-  for (const auto& g : groups)
-    groups_json.push_back({{"name", g.name},
-                           {"exponent", g.exponent},
-                           {"weight_bits", g.weight_bits},
-                           {"sign_mode", g.sign_mode},
-                           {"unit_mv_per_step", g.unit_mv_per_step},
-                           {"max_abs_error_mv_per_step", g.max_abs_error_mv_per_step},
-                           {"relative_rms_error", g.relative_rms_error},
-                           {"zeroed", g.zeroed},
-                           {"clipped", g.clipped},
-                           {"worst_case_step_input", g.worst_case_step_input}});
+  for (const auto& g : groups) groups_json.push_back(g.to_json());
   const char* rounding = options.rounding == WeightRounding::Nearest ? "nearest"
                          : options.rounding == WeightRounding::Floor ? "floor" : "toward_zero";
   return {{"weight_bits", options.weight_bits},

@@ -119,9 +119,13 @@ TEST(Energy, MergeTakesTheBusiestStep) {
   EXPECT_EQ(m.step_busy_ns, (std::vector<double>{10, 4}));
 }
 
-TEST(Energy, ExpertCountsMatchTheEngineEvents) {
-  // A small expert: the counter's synaptic operations must equal the engine's own delivered
-  // events over the same window (every synapse a spike reaches is one operation).
+namespace {
+
+// A small expert on Loihi 2 in both fixed-point forms: the counter's synaptic operations must
+// equal the engine's own delivered events over the same window (every synapse a spike reaches is
+// one operation), and every compartment is updated once per step, or once per substep for a
+// conductance program.
+void expect_counts_match_engine_events(Backend backend, std::uint64_t updates_per_step) {
   std::vector<std::vector<float>> prototypes(3, std::vector<float>(36));
   for (std::size_t k = 0; k < 3; ++k)
     for (std::size_t i = 0; i < 36; ++i) prototypes[k][i] = float((i * 7 + k * 11) % 36) / 35.f;
@@ -130,8 +134,9 @@ TEST(Energy, ExpertCountsMatchTheEngineEvents) {
   o.weight_sum = 8.0;
   ExpertNetwork e = synthetic_expert(prototypes, o);
   const ResourceProfile p = builtin_profile("loihi2");
-  ExpertForms forms{e, map_to_current(e, p), {}};
+  ExpertForms forms{e, map_to_current(e, p), {}, {}};
   forms.fixed = quantise(forms.current, p);
+  forms.fixed_conductance = quantise_conductance(e, forms.current, p);
   const NetworkGraph g = expert_graph(forms.current, 8);
   const Allocation a = allocate(std::span<const NetworkGraph>(&g, 1), p);
 
@@ -140,7 +145,7 @@ TEST(Energy, ExpertCountsMatchTheEngineEvents) {
   const auto spikes = poisson_presentations(rates, schedule, forms.current.dt_ms, 3);
   Partition partition({.dt_ms = forms.current.dt_ms});
   auto& input = partition.add_population<models::SpikeListSource>("input", 36, {spikes});
-  const ExpertPopulations pops = build_fixed_expert(partition, input, forms.fixed);
+  const ExpertPopulations pops = build_expert(partition, input, forms, backend);
   auto& exc_spikes = partition.monitor_spike_counts(pops.excitatory);
   OperationCounter counter(partition, g, a, 0, p);
   for (Step s = 0; s < partition.time().steps(300); ++s) {
@@ -151,5 +156,13 @@ TEST(Energy, ExpertCountsMatchTheEngineEvents) {
   EXPECT_GT(exc_spikes.total(), 0u);
   EXPECT_EQ(n.synaptic_ops, partition.synaptic_events());
   EXPECT_EQ(n.input_spikes, spikes.size());
-  EXPECT_EQ(n.neuron_updates_active + n.neuron_updates_inactive, 24u * n.steps);
+  EXPECT_EQ(n.neuron_updates_active + n.neuron_updates_inactive, 24u * n.steps * updates_per_step);
+}
+
+}  // namespace
+
+TEST(Energy, ExpertCountsMatchTheEngineEvents) { expect_counts_match_engine_events(Backend::FixedCurrent, 1); }
+
+TEST(Energy, ConductanceProgramCountsOneUpdatePerSubstep) {
+  expect_counts_match_engine_events(Backend::FixedConductance, 2);  // 0.2 ms hardware step, 0.1 ms substeps
 }

@@ -83,6 +83,9 @@ TEST(ExpertFidelity, MappingAndQuantisationOnNordlandLoihi2) {
   EXPECT_GT(m.fidelity.end_to_end.correlation, 0.85);
   EXPECT_GT(m.fidelity.noise_floor.correlation, 0.9);
   EXPECT_TRUE(m.quantisation.populations[0].thresholds.representable);
+  // The conductance program needs no mapping: the integers stay at the conductance noise floor.
+  ASSERT_TRUE(m.fidelity.conductance_quantisation);
+  EXPECT_GT(m.fidelity.conductance_quantisation->correlation, m.fidelity.noise_floor.correlation - 0.05);
 }
 
 TEST(ExpertFidelity, MappingAndQuantisationOnNordlandLoihi1) {
@@ -94,4 +97,5 @@ TEST(ExpertFidelity, MappingAndQuantisationOnNordlandLoihi1) {
   EXPECT_GT(m.fidelity.end_to_end.correlation, 0.8);
   EXPECT_FALSE(m.quantisation.populations[0].thresholds.representable);
   EXPECT_LT(m.quantisation.populations[0].thresholds.max_abs_error_mv, 0.5);
+  EXPECT_FALSE(m.fidelity.conductance_quantisation);  // fixed-function compartments only
 }

@@ -39,6 +39,7 @@ struct HardwareReport {
   std::vector<CompiledExpert> experts;
   Allocation allocation;
   std::optional<CostReport> queries;  // set by measure_queries
+  Backend queries_backend = Backend::FixedCurrent;  // the model whose operations were priced
 
   nlohmann::json to_json() const;
   std::string to_table() const;
@@ -47,9 +48,11 @@ struct HardwareReport {
 HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourceProfile& profile,
                        const CompileOptions& options = {});
 
-// Presents every query (input rates, Hz per input) to every expert's fixed-point model on its
-// allocated cores, counts the operations, and stores their price in report.queries.
+// Presents every query (input rates, Hz per input) to every expert's fixed-point model (current
+// or, on programmable neurons, conductance) on its allocated cores, counts the operations, and
+// stores their price in report.queries.
 const CostReport& measure_queries(HardwareReport& report, std::span<const std::vector<float>> query_rates,
-                                  const PresentationSchedule& schedule = {}, std::uint64_t seed = 1);
+                                  const PresentationSchedule& schedule = {}, std::uint64_t seed = 1,
+                                  Backend backend = Backend::FixedCurrent);
 
 }  // namespace neuroshard::hw

@@ -1,9 +1,13 @@
 #pragma once
-// One expert, three interchangeable models behind one interface: the same network built into a
+// One expert, four interchangeable models behind one interface: the same network built into a
 // partition from the reference float conductance model, the float current-based model it is
-// mapped onto, or the bit-accurate integer model. The caller owns the input population (a
+// mapped onto, the bit-accurate integer model of that, or (on programmable neurons) the
+// bit-accurate integer conductance model. The caller owns the input population (a
 // Poisson source, a spike list, ...) and reads spikes from the returned populations.
+#include <optional>
+
 #include "neuroshard/core/partition.hpp"
+#include "neuroshard/hw/conductance_quantiser.hpp"
 #include "neuroshard/hw/current_mapping.hpp"
 #include "neuroshard/hw/expert_network.hpp"
 #include "neuroshard/hw/quantiser.hpp"
@@ -14,6 +18,7 @@ enum class Backend {
   FloatConductance,  // models::LifCondAdaptive + LifCond, the reference
   FloatCurrent,      // CurrentCompartment, at the hardware step
   FixedCurrent,      // FixedCompartment + integer synapses, bit-accurate
+  FixedConductance,  // FixedConductanceCompartment + integer synapses, bit-accurate (programmable neurons)
 };
 
 const char* backend_name(Backend backend);
@@ -27,12 +32,15 @@ struct ExpertPopulations {
 ExpertPopulations build_conductance_expert(Partition& partition, PopulationBase& input, const ExpertNetwork& expert);
 ExpertPopulations build_current_expert(Partition& partition, PopulationBase& input, const CurrentExpert& expert);
 ExpertPopulations build_fixed_expert(Partition& partition, PopulationBase& input, const FixedExpert& expert);
+ExpertPopulations build_fixed_conductance_expert(Partition& partition, PopulationBase& input,
+                                                 const FixedConductanceExpert& expert);
 
 // One expert in every form.
 struct ExpertForms {
   ExpertNetwork reference;
   CurrentExpert current;
   FixedExpert fixed;
+  std::optional<FixedConductanceExpert> fixed_conductance;  // on profiles with programmable neurons
 
   double dt_ms(Backend backend) const { return backend == Backend::FloatConductance ? reference.dt_ms : current.dt_ms; }
 };

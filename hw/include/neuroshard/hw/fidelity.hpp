@@ -1,13 +1,15 @@
 #pragma once
 // How far each step of the hardware path moves an expert's output: the mapping (float
 // conductance -> float current) and the quantisation (float current -> integer current),
-// measured separately on the same input spikes, as agreement of excitatory spike counts. The
+// measured separately on the same input spikes, and, on programmable neurons, the quantisation
+// alone (float conductance -> integer conductance), as agreement of excitatory spike counts. The
 // noise floor is the reference against itself on another draw of the same input rates: two
 // models closer than that differ less than two presentations of the same image do. With a
 // label per neuron (the place it was assigned to), counts are also summed per label into place
 // scores, whose best place is what a place-recognition system would answer.
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +43,8 @@ struct FidelityReport {
   CountComparison end_to_end;    // float conductance -> fixed current
   CountComparison noise_floor;   // float conductance, another draw of the input spikes
   CountComparison current_noise_floor;  // float current, another draw: the scale of the quantisation effect
+  // float conductance -> fixed conductance, with no mapping (programmable neurons only)
+  std::optional<CountComparison> conductance_quantisation;
   nlohmann::json to_json() const;
   std::string to_table() const;
 };

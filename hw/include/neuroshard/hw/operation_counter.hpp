@@ -65,7 +65,8 @@ class OperationCounter {
     std::vector<std::uint32_t> route_offsets;  // per neuron into routes
     std::vector<Route> routes;
     std::vector<std::int32_t> core_of;         // local core per neuron, -1 if external
-    const std::vector<std::uint8_t>* active;   // fixed compartments' activity flags, or null
+    const std::vector<std::uint8_t>* active = nullptr;  // fixed compartments' activity flags, or null
+    std::uint32_t updates_per_step = 1;                  // neuron updates per compartment and step
   };
 
   std::vector<Source> sources_;

@@ -64,11 +64,13 @@ struct GroupQuantisation {
   std::string name;
   int exponent = 0, weight_bits = 0;
   std::string sign_mode;                 // excitatory, inhibitory or mixed
-  double unit_mv_per_step = 0;           // the value of one mantissa step
+  std::string unit = "mV per step";      // of the two fields below: the target's quantity
+  double unit_mv_per_step = 0;           // the value of one mantissa step, in `unit`
   double max_abs_error_mv_per_step = 0;
   double relative_rms_error = 0;         // rms error / rms weight
   std::size_t zeroed = 0, clipped = 0;   // non-zero weights that became 0; weights above the range
-  std::int64_t worst_case_step_input = 0;  // u units, every source of the group firing in one step
+  std::int64_t worst_case_step_input = 0;  // target units, every source of the group firing in one step
+  nlohmann::json to_json() const;
 };
 
 struct QuantisationReport {

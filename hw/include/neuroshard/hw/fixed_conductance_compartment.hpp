@@ -1,0 +1,214 @@
+#pragma once
+// The reference's conductance-based LIF in integer arithmetic, as a neuron program of a core with
+// programmable neurons (Loihi 2 style). Not a fixed-function compartment: the driving forces
+// (E - v) are computed every step, so nothing is frozen or folded into the leak as the
+// current-based mapping must. One hardware step, exactly as in docs/hardware.md section 1b:
+//   g_e = sat24(g_e + a_e),  g_i = sat24(g_i + a_i)          a: this step's wrapped dendritic sums
+//   refractory = max(refractory - 1, 0); held = refractory > 0
+//   repeat `substeps` times (the reference's Euler step inside a longer hardware step):
+//     J  = (E_rest - v) + tz((g_e (E_exc - v) + g_i (E_inh - v)), conductance_shift)
+//     v  = held ? v : sat24(v + tz(J * membrane_multiplier, membrane_shift))
+//     g_e = decay(g_e, dge), g_i = decay(g_i, dgi)
+//   spike if v > threshold, not held, and more than holdoff_steps since the last spike
+//   on a spike: v = v_reset, refractory = refractory_steps, steps since spike = 0
+// tz(x, s) is x / 2^s truncated toward zero, decay() the 12-bit decay of fixed_arithmetic.hpp.
+// Voltages are in v units (an integer per mV chosen by the quantiser), conductances in units of
+// 2^-conductance_shift of the leak conductance. Products are formed in 64 bits (the program's
+// wide multiply); every stored value is a 24-bit register.
+#include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <utility>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "neuroshard/core/error.hpp"
+#include "neuroshard/core/neuron_model.hpp"
+#include "neuroshard/core/spike_collection.hpp"
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+
+namespace neuroshard::hw {
+
+namespace fixed {
+
+// x / 2^shift, truncated toward zero (an arithmetic shift alone would floor negative values).
+inline constexpr std::int64_t shift_toward_zero(std::int64_t x, int shift) {
+  return (x + ((x >> 63) & ((std::int64_t{1} << shift) - 1))) >> shift;
+}
+
+}  // namespace fixed
+
+struct FixedConductanceCompartment {
+  static constexpr std::string_view name = "conductance_fixed";
+  static constexpr std::array<std::string_view, 2> ports{"ge", "gi"};
+  static constexpr std::array<std::string_view, 6> variables{"v", "ge", "gi", "threshold", "refractory", "active"};
+
+  struct Parameters {
+    std::int32_t e_rest = 0, e_exc = 0, e_inh = 0;  // reversal potentials, v units
+    std::int32_t v_reset = 0, v_init = 0;
+    std::vector<std::int32_t> thresholds{fixed::kStateMax};  // v units: one for all, or one per neuron
+    std::int32_t dge = 0, dgi = 0;                  // 12-bit conductance decays per substep
+    int conductance_shift = 13;                     // g units per leak conductance: 2^shift
+    std::int32_t membrane_multiplier = 0;           // dt / tau_m = multiplier / 2^membrane_shift (16 bits)
+    int membrane_shift = 0;
+    std::int32_t substeps = 1;                      // Euler steps per hardware step
+    std::int32_t refractory_steps = 0;              // hardware steps; v is held while the count is > 0
+    std::int32_t holdoff_steps = 0;                 // a spike needs more hardware steps than this since the last
+    int accumulator_bits = fixed::kStateBits;       // width of each per-step dendritic sum (with sign)
+  };
+
+  struct Constants {
+    std::int32_t e_rest, e_exc, e_inh, v_reset, dge, dgi, multiplier, substeps, refractory_steps, holdoff_steps;
+    int conductance_shift, membrane_shift, accumulator_bits;
+  };
+
+  struct State {
+    std::vector<std::int32_t> v, ge, gi, threshold;
+    std::vector<std::int32_t> refractory_left, since_spike;
+    std::vector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
+    std::vector<float> float_e, float_i;                      // float projections add here
+    std::vector<std::uint8_t> active;                         // 1 if the last update had any work to do
+  };
+
+  static Constants derive(const Parameters& p, double) {
+    using Field = std::pair<std::string_view, std::int32_t>;
+    for (const auto& [field, value] : std::initializer_list<Field>{
+             {"e_rest", p.e_rest}, {"e_exc", p.e_exc}, {"e_inh", p.e_inh}, {"v_reset", p.v_reset}, {"v_init", p.v_init}})
+      require_range(field, value, -fixed::kStateMax, fixed::kStateMax);
+    if (p.thresholds.empty()) fail_parameter("thresholds must hold one value or one per neuron, got none");
+    for (std::int32_t t : p.thresholds) require_range("threshold", t, -fixed::kStateMax, fixed::kStateMax);
+    require_range("dge", p.dge, 0, fixed::kDecayUnity - 1);
+    require_range("dgi", p.dgi, 0, fixed::kDecayUnity - 1);
+    require_range("conductance_shift", p.conductance_shift, 0, 20);
+    require_range("membrane_multiplier", p.membrane_multiplier, 0, 0xFFFF);
+    require_range("membrane_shift", p.membrane_shift, 0, 40);
+    require_range("substeps", p.substeps, 1, 64);
+    require_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
+    require_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
+    require_range("accumulator_bits", p.accumulator_bits, 2, 32);
+    return {p.e_rest,           p.e_exc,           p.e_inh,          p.v_reset,           p.dge,
+            p.dgi,              p.membrane_multiplier, p.substeps,   p.refractory_steps,  p.holdoff_steps,
+            p.conductance_shift, p.membrane_shift, p.accumulator_bits};
+  }
+
+  static State initial_state(const Parameters& p, std::size_t n) {
+    if (p.thresholds.size() != 1 && p.thresholds.size() != n)
+      fail_parameter("thresholds has {} values, expected 1 or {} (one per neuron)", p.thresholds.size(), n);
+    State s;
+    s.v.assign(n, p.v_init);
+    s.ge.assign(n, 0);
+    s.gi.assign(n, 0);
+    s.threshold.resize(n);
+    for (std::size_t i = 0; i < n; ++i) s.threshold[i] = p.thresholds[p.thresholds.size() == 1 ? 0 : i];
+    s.refractory_left.assign(n, 0);
+    s.since_spike.assign(n, 0);  // as the reference's timer: the hold-off applies from the start too
+    s.accumulator_e.assign(n, 0);
+    s.accumulator_i.assign(n, 0);
+    s.float_e.assign(n, 0.f);
+    s.float_i.assign(n, 0.f);
+    s.active.assign(n, 0);
+    return s;
+  }
+
+  static void integrate(State& s, const Constants& c, const StepContext&) {
+    const std::size_t n = s.v.size();
+    std::int32_t* __restrict v = s.v.data();
+    std::int32_t* __restrict ge = s.ge.data();
+    std::int32_t* __restrict gi = s.gi.data();
+    std::int32_t* __restrict left = s.refractory_left.data();
+    std::int32_t* __restrict since = s.since_spike.data();
+    std::uint8_t* __restrict active = s.active.data();
+    gather_input(n, c.accumulator_bits, s.accumulator_e.data(), s.float_e.data(), ge);
+    gather_input(n, c.accumulator_bits, s.accumulator_i.data(), s.float_i.data(), gi);
+    const std::int64_t e_rest = c.e_rest, e_exc = c.e_exc, e_inh = c.e_inh, multiplier = c.multiplier;
+    const std::int32_t dge = c.dge, dgi = c.dgi, substeps = c.substeps;
+    const int g_shift = c.conductance_shift, v_shift = c.membrane_shift;
+    for (std::size_t i = 0; i < n; ++i) {
+      active[i] = static_cast<std::uint8_t>((ge[i] | gi[i]) != 0 || v[i] != c.e_rest);
+      const bool held = left[i] > 1;
+      left[i] = left[i] > 0 ? left[i] - 1 : 0;
+      since[i] += since[i] < kLongAgo ? 1 : 0;
+      std::int64_t vi = v[i];
+      std::int32_t gei = ge[i], gii = gi[i];
+      for (std::int32_t k = 0; k < substeps; ++k) {
+        const std::int64_t drive = std::int64_t{gei} * (e_exc - vi) + std::int64_t{gii} * (e_inh - vi);
+        const std::int64_t j = (e_rest - vi) + fixed::shift_toward_zero(drive, g_shift);
+        const std::int64_t next = vi + fixed::shift_toward_zero(j * multiplier, v_shift);
+        vi = held ? vi : saturate24(next);
+        gei = fixed::decay(gei, dge);
+        gii = fixed::decay(gii, dgi);
+      }
+      v[i] = static_cast<std::int32_t>(vi);
+      ge[i] = gei;
+      gi[i] = gii;
+    }
+  }
+
+  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
+    const std::int32_t* __restrict v = s.v.data();
+    const std::int32_t* __restrict threshold = s.threshold.data();
+    const std::int32_t* __restrict left = s.refractory_left.data();
+    const std::int32_t* __restrict since = s.since_spike.data();
+    collect_spikes(
+        s.v.size(),
+        [&](std::size_t i) { return (v[i] > threshold[i]) & (left[i] == 0) & (since[i] > c.holdoff_steps); },
+        spikes);
+  }
+
+  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
+    for (Index i : spiked) {
+      s.v[i] = c.v_reset;
+      s.refractory_left[i] = c.refractory_steps;
+      s.since_spike[i] = 0;
+    }
+  }
+
+  static float* port(State& s, std::size_t port) { return port == 0 ? s.float_e.data() : s.float_i.data(); }
+  // The integer dendritic accumulators, for integer synapses: 0 feeds g_e, 1 feeds g_i.
+  static std::int32_t* integer_port(State& s, std::size_t port) {
+    return port == 0 ? s.accumulator_e.data() : s.accumulator_i.data();
+  }
+
+  static double read(const State& s, std::size_t variable, Index i) {
+    switch (variable) {
+      case 0: return s.v[i];
+      case 1: return s.ge[i];
+      case 2: return s.gi[i];
+      case 3: return s.threshold[i];
+      case 4: return s.refractory_left[i];
+      default: return s.active[i];
+    }
+  }
+
+ private:
+  static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
+
+  static std::int64_t saturate24(std::int64_t x) {
+    return x > fixed::kStateMax ? fixed::kStateMax : x < -fixed::kStateMax ? -fixed::kStateMax : x;
+  }
+
+  // g += this step's input: the integer sum wrapped to the accumulator width, float input
+  // truncated toward zero into it; g saturates at 24 bits. Clears both accumulators.
+  static void gather_input(std::size_t n, int accumulator_bits, std::int32_t* __restrict acc, float* __restrict facc,
+                           std::int32_t* __restrict g) {
+    const int unused_bits = 32 - accumulator_bits;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float fi = facc[i];
+      const float f = fi > 1.0e9f ? 1.0e9f : fi < -1.0e9f ? -1.0e9f : fi;
+      const std::uint32_t sum = static_cast<std::uint32_t>(acc[i]) + static_cast<std::uint32_t>(static_cast<std::int32_t>(f));
+      const std::int32_t a = static_cast<std::int32_t>(sum << unused_bits) >> unused_bits;
+      g[i] = static_cast<std::int32_t>(saturate24(std::int64_t{g[i]} + a));
+      acc[i] = 0;
+      facc[i] = 0.f;
+    }
+  }
+
+  static void require_range(std::string_view field, std::int64_t value, std::int64_t lo, std::int64_t hi) {
+    if (value < lo || value > hi) fail_parameter("{} must be in {} .. {}, got {}", field, lo, hi, value);
+  }
+};
+
+static_assert(NeuronModel<FixedConductanceCompartment>);
+
+}  // namespace neuroshard::hw

@@ -1,0 +1,210 @@
+#include "neuroshard/hw/conductance_quantiser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+#include "neuroshard/models/integration.hpp"
+#include "weight_groups.hpp"
+
+namespace neuroshard::hw {
+
+namespace {
+
+// 2^13 g units per leak conductance: g holds up to 1024 (60 coincident inhibitory spikes of 17)
+// at a resolution of 1.2e-4, finer than one 8-bit weight step of any group.
+constexpr int kConductanceShift = 13;
+constexpr std::int32_t kMultiplierMax = 0xFFFF;  // 16-bit membrane multiplier
+constexpr int kMembraneShiftMax = 40;
+
+std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
+
+struct Potential {
+  const char* what;
+  double mv;
+};
+
+// The largest power-of-two scale at which every potential fits a 24-bit register.
+double voltage_scale(const std::vector<Potential>& potentials, std::string& reason) {
+  const Potential* widest = &potentials.front();
+  for (const auto& p : potentials)
+    if (std::abs(p.mv) > std::abs(widest->mv)) widest = &p;
+  const int k = std::abs(widest->mv) > 0 ? int(std::floor(std::log2(fixed::kStateMax / std::abs(widest->mv)))) : 16;
+  reason = fmt::format("the largest power of two at which {} ({} mV) fits 24 bits", widest->what, widest->mv);
+  return std::ldexp(1.0, std::min(k, 20));
+}
+
+std::int32_t conductance_decay(double factor, double& relative_error) {
+  const double d = 1.0 - factor;
+  const std::int32_t q = std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1);
+  relative_error = d > 0 ? (q / double(fixed::kDecayUnity) - d) / d : 0.0;
+  return q;
+}
+
+// dt / tau_m as multiplier / 2^shift with the multiplier in 16 bits, the shift as large as it allows.
+void membrane_rate(double rate, FixedConductanceCompartment::Parameters& p, ConductancePopulationQuantisation& r) {
+  int shift = 0;
+  while (shift < kMembraneShiftMax && std::llround(rate * std::ldexp(1.0, shift + 1)) <= kMultiplierMax) ++shift;
+  p.membrane_multiplier = r.membrane_multiplier = round_nearest(rate * std::ldexp(1.0, shift));
+  p.membrane_shift = r.membrane_shift = shift;
+  r.membrane_relative_error = (p.membrane_multiplier / std::ldexp(1.0, shift) - rate) / rate;
+}
+
+struct PopulationSource {
+  const char* name;
+  double e_rest, e_exc, e_inh, v_reset, v_init, tau_m, tau_ge, tau_gi, refractory_ms;
+  models::Integration conductances;
+  std::vector<double> thresholds_mv;
+  std::int32_t holdoff_steps;
+};
+
+ConductancePopulationQuantisation quantise_population(const PopulationSource& src, double reference_dt,
+                                                      double hw_dt, std::int32_t substeps, int accumulator_bits,
+                                                      FixedConductanceCompartment::Parameters& p) {
+  ConductancePopulationQuantisation r;
+  r.name = src.name;
+  std::vector<Potential> potentials{{"E_rest", src.e_rest}, {"E_exc", src.e_exc}, {"E_inh", src.e_inh},
+                                    {"v_reset", src.v_reset}, {"v_init", src.v_init}};
+  for (double t : src.thresholds_mv) potentials.push_back({"a threshold", t});
+  const double scale = r.scale_per_mv = voltage_scale(potentials, r.scale_reason);
+  p.e_rest = round_nearest(src.e_rest * scale);
+  p.e_exc = round_nearest(src.e_exc * scale);
+  p.e_inh = round_nearest(src.e_inh * scale);
+  p.v_reset = round_nearest(src.v_reset * scale);
+  p.v_init = round_nearest(src.v_init * scale);
+  p.thresholds.clear();
+  for (double t : src.thresholds_mv) {
+    p.thresholds.push_back(round_nearest(t * scale));
+    r.max_threshold_error_mv = std::max(r.max_threshold_error_mv, std::abs(p.thresholds.back() / scale - t));
+  }
+  r.distinct_thresholds = std::set<std::int32_t>(p.thresholds.begin(), p.thresholds.end()).size();
+  p.conductance_shift = r.conductance_shift = kConductanceShift;
+  p.dge = r.dge = conductance_decay(models::decay_factor(src.conductances, src.tau_ge, reference_dt, "tau_ge_ms"),
+                                    r.dge_relative_error);
+  p.dgi = r.dgi = conductance_decay(models::decay_factor(src.conductances, src.tau_gi, reference_dt, "tau_gi_ms"),
+                                    r.dgi_relative_error);
+  membrane_rate(reference_dt / src.tau_m, p, r);
+  p.substeps = r.substeps = substeps;
+  p.refractory_steps = r.refractory_steps = models::duration_steps(src.refractory_ms, hw_dt, "refractory_ms");
+  p.holdoff_steps = r.holdoff_steps = src.holdoff_steps;
+  p.accumulator_bits = accumulator_bits;
+  return r;
+}
+
+}  // namespace
+
+FixedConductanceExpert quantise_conductance(const ExpertNetwork& e, const CurrentExpert& mapped,
+                                            const ResourceProfile& profile, const QuantiserOptions& o) {
+  e.validate();
+  if (!profile.neurons.programmable_neurons)
+    fail_parameter("the conductance-based expert needs programmable neurons; profile '{}' has none (use the "
+                   "current-based mapping)", profile.name);
+  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
+    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
+                   o.weight_bits);
+  const double ratio = mapped.dt_ms / e.dt_ms;
+  const auto substeps = static_cast<std::int32_t>(std::llround(ratio));
+  if (substeps < 1 || std::abs(ratio - substeps) > 1e-9)
+    fail_parameter("hardware step {} ms is not a whole multiple of the reference step {} ms", mapped.dt_ms, e.dt_ms);
+  if (mapped.input_delay_steps.rows() != Eigen::Index(e.inputs()) ||
+      mapped.input_delay_steps.cols() != Eigen::Index(e.excitatory_size()))
+    fail_parameter("the mapped network's delays are {}x{}, the expert is {}x{}", mapped.input_delay_steps.rows(),
+                   mapped.input_delay_steps.cols(), e.inputs(), e.excitatory_size());
+
+  FixedConductanceExpert f;
+  f.name = e.name;
+  f.dt_ms = mapped.dt_ms;
+  ConductanceQuantisationReport& report = f.report;
+  report.options = o;
+  const int accumulator_bits = int(profile.neurons.dendritic_accumulator_bits);
+  report.accumulator_limit = (std::int64_t{1} << (accumulator_bits - 1)) - 1;
+
+  const auto& x = e.excitatory;
+  PopulationSource exc{"excitatory", x.e_rest_mv, x.e_exc_mv, x.e_inh_mv, x.v_reset_mv, x.v_init_mv, x.tau_m_ms,
+                       x.tau_ge_ms, x.tau_gi_ms, x.refractory_ms, x.conductances, {}, 0};
+  for (float theta : e.theta_mv) exc.thresholds_mv.push_back(x.v_thresh_mv - x.theta_offset_mv + theta);
+  exc.holdoff_steps = static_cast<std::int32_t>(std::floor(x.timer_threshold_ms / (x.timer_rate * mapped.dt_ms) + 1e-9));
+  const auto& y = e.inhibitory;
+  const PopulationSource inh{"inhibitory", y.e_rest_mv, y.e_exc_mv, y.e_inh_mv, y.v_reset_mv, y.v_init_mv, y.tau_m_ms,
+                             y.tau_ge_ms, y.tau_gi_ms, y.refractory_ms, y.conductances, {y.v_thresh_mv}, 0};
+  report.populations = {quantise_population(exc, e.dt_ms, mapped.dt_ms, substeps, accumulator_bits, f.excitatory),
+                        quantise_population(inh, e.dt_ms, mapped.dt_ms, substeps, accumulator_bits, f.inhibitory)};
+
+  // Synapse groups: conductance jumps in g units of their target.
+  const double g_unit = std::ldexp(1.0, kConductanceShift);
+  const std::size_t rows = e.inputs(), cols = e.excitatory_size();
+  std::vector<double> units(rows * cols);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      units[i * cols + j] = double(e.input_weights(Eigen::Index(i), Eigen::Index(j))) * g_unit;
+  auto input = quantise_group("input -> excitatory g_e", units, g_unit, o.weight_bits, o.rounding);
+  input.report.worst_case_step_input = column_worst_case(input.mantissas, input.exponent, rows, cols);
+  f.input.mantissas.resize(Eigen::Index(rows), Eigen::Index(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j) f.input.mantissas(Eigen::Index(i), Eigen::Index(j)) = input.mantissas[i * cols + j];
+  f.input.exponent = input.exponent;
+  f.input.delay_steps = mapped.input_delay_steps;
+  for (Eigen::Index k = 0; k < f.input.delay_steps.size(); ++k)
+    if (f.input.delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)
+      fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", f.input.delay_steps.data()[k],
+                     profile.neurons.max_axon_delay_steps);
+
+  const double ei_units = double(e.excitatory_to_inhibitory) * g_unit;
+  auto ei = quantise_group("excitatory -> inhibitory g_e", std::span<const double>(&ei_units, 1), g_unit, o.weight_bits,
+                           o.rounding);
+  ei.report.worst_case_step_input = std::abs(fixed::scaled_weight(ei.mantissas[0], ei.exponent));
+  f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
+
+  const double ie_units = double(e.inhibitory_to_excitatory) * g_unit;
+  auto ie = quantise_group("inhibitory -> excitatory g_i", std::span<const double>(&ie_units, 1), g_unit, o.weight_bits,
+                           o.rounding);
+  ie.report.worst_case_step_input = std::int64_t(cols - 1) * std::abs(fixed::scaled_weight(ie.mantissas[0], ie.exponent));
+  f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
+
+  for (auto* g : {&input, &ei, &ie}) {
+    g->report.unit = "leak conductances per step";
+    if (g->report.worst_case_step_input > report.accumulator_limit)
+      report.notes.push_back(fmt::format("{}: if every source fired in one step the input ({} units) would wrap the "
+                                         "{}-bit accumulator", g->report.name, g->report.worst_case_step_input,
+                                         accumulator_bits));
+    if (g->report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g->report.name, g->report.clipped));
+    report.groups.push_back(g->report);
+  }
+  report.notes.push_back(fmt::format("the reference's {} ms Euler step runs {} times per {} ms hardware step; input "
+                                     "arrives at hardware steps, spikes are tested once per hardware step",
+                                     e.dt_ms, substeps, mapped.dt_ms));
+  return f;
+}
+
+nlohmann::json ConductanceQuantisationReport::to_json() const {
+  using nlohmann::json;
+  json populations_json = json::array(), groups_json = json::array();
+  for (const auto& p : populations)
+    populations_json.push_back({{"name", p.name},
+                                {"scale_per_mv", p.scale_per_mv},
+                                {"scale_reason", p.scale_reason},
+                                {"conductance_shift", p.conductance_shift},
+                                {"dge", p.dge},
+                                {"dgi", p.dgi},
+                                {"dge_relative_error", p.dge_relative_error},
+                                {"dgi_relative_error", p.dgi_relative_error},
+                                {"membrane_multiplier", p.membrane_multiplier},
+                                {"membrane_shift", p.membrane_shift},
+                                {"membrane_relative_error", p.membrane_relative_error},
+                                {"substeps", p.substeps},
+                                {"refractory_steps", p.refractory_steps},
+                                {"holdoff_steps", p.holdoff_steps},
+                                {"distinct_thresholds", p.distinct_thresholds},
+                                {"max_threshold_error_mv", p.max_threshold_error_mv}});
+  for (const auto& g : groups) groups_json.push_back(g.to_json());
+  return {{"model", "conductance (programmable neurons)"},
+          {"weight_bits", options.weight_bits},
+          {"accumulator_limit", accumulator_limit},
+          {"populations", populations_json},
+          {"groups", groups_json},
+          {"notes", notes}};
+}
+
+}  // namespace neuroshard::hw

@@ -1,0 +1,32 @@
+#pragma once
+// Weight quantisation shared by the quantisers of both compartment kinds: one synapse group's
+// weights, already in its target's integer units, become 8-bit (or fewer) mantissas sharing one
+// exponent, with the report of what was lost.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "neuroshard/hw/quantiser.hpp"
+
+namespace neuroshard::hw {
+
+inline constexpr std::int32_t kMantissaMagnitude = 255;
+inline constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights
+
+struct QuantisedGroup {
+  std::vector<std::int32_t> mantissas;
+  int exponent = 0;
+  GroupQuantisation report;
+};
+
+// `units` are the target's integer units per weight; `units_per_value` converts them back to the
+// report's unit (v units per mV, or g units per leak conductance).
+QuantisedGroup quantise_group(std::string name, std::span<const double> units, double units_per_value, int weight_bits,
+                              WeightRounding rounding);
+
+// The largest sum of |weight| into one target: every source of a (rows x cols, row-major) group
+// firing in the same step.
+std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int exponent, std::size_t rows, std::size_t cols);
+
+}  // namespace neuroshard::hw
