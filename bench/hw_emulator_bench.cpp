@@ -43,6 +43,7 @@ const hw::ExpertForms& expert() {
     f.reference = hw::synthetic_expert(prototypes);
     f.current = hw::map_to_current(f.reference, profile);
     f.fixed = hw::quantise(f.current, profile);
+    f.fixed_conductance = hw::quantise_conductance(f.reference, f.current, profile);
     return f;
   }();
   return forms;
@@ -103,11 +104,15 @@ void BM_FloatConductanceExpertAtHwStep(benchmark::State& state) {
 }
 void BM_FloatCurrentExpert(benchmark::State& state) { run(state, hw::Backend::FloatCurrent, expert().current.dt_ms); }
 void BM_FixedExpert(benchmark::State& state) { run(state, hw::Backend::FixedCurrent, expert().fixed.dt_ms); }
+void BM_FixedConductanceExpert(benchmark::State& state) {
+  run(state, hw::Backend::FixedConductance, expert().fixed_conductance->dt_ms);
+}
 
 BENCHMARK(BM_FloatConductanceExpert)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_FloatConductanceExpertAtHwStep)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_FloatCurrentExpert)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_FixedExpert)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FixedConductanceExpert)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 

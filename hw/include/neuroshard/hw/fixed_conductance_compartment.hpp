@@ -66,6 +66,7 @@ struct FixedConductanceCompartment {
   struct State {
     std::vector<std::int32_t> v, ge, gi, threshold;
     std::vector<std::int32_t> refractory_left, since_spike;
+    std::vector<std::int32_t> held;                           // this step: -1 while refractory, else 0
     std::vector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
     std::vector<float> float_e, float_i;                      // float projections add here
     std::vector<std::uint8_t> active;                         // 1 if the last update had any work to do
@@ -103,6 +104,7 @@ struct FixedConductanceCompartment {
     for (std::size_t i = 0; i < n; ++i) s.threshold[i] = p.thresholds[p.thresholds.size() == 1 ? 0 : i];
     s.refractory_left.assign(n, 0);
     s.since_spike.assign(n, 0);  // as the reference's timer: the hold-off applies from the start too
+    s.held.assign(n, 0);
     s.accumulator_e.assign(n, 0);
     s.accumulator_i.assign(n, 0);
     s.float_e.assign(n, 0.f);
@@ -118,31 +120,24 @@ struct FixedConductanceCompartment {
     std::int32_t* __restrict gi = s.gi.data();
     std::int32_t* __restrict left = s.refractory_left.data();
     std::int32_t* __restrict since = s.since_spike.data();
+    std::int32_t* __restrict held = s.held.data();
     std::uint8_t* __restrict active = s.active.data();
     gather_input(n, c.accumulator_bits, s.accumulator_e.data(), s.float_e.data(), ge);
     gather_input(n, c.accumulator_bits, s.accumulator_i.data(), s.float_i.data(), gi);
-    const std::int64_t e_rest = c.e_rest, e_exc = c.e_exc, e_inh = c.e_inh, multiplier = c.multiplier;
-    const std::int32_t dge = c.dge, dgi = c.dgi, substeps = c.substeps;
-    const int g_shift = c.conductance_shift, v_shift = c.membrane_shift;
+    const std::int32_t e_rest32 = c.e_rest, substeps = c.substeps;
+    for (std::size_t i = 0; i < n; ++i) active[i] = static_cast<std::uint8_t>((ge[i] | gi[i] | (v[i] ^ e_rest32)) != 0);
     for (std::size_t i = 0; i < n; ++i) {
-      active[i] = static_cast<std::uint8_t>((ge[i] | gi[i]) != 0 || v[i] != c.e_rest);
-      const bool held = left[i] > 1;
-      left[i] = left[i] > 0 ? left[i] - 1 : 0;
+      const std::int32_t l = left[i];
+      held[i] = l > 1 ? -1 : 0;  // all bits: a mask for the voltage update
+      left[i] = l > 0 ? l - 1 : 0;
       since[i] += since[i] < kLongAgo ? 1 : 0;
-      std::int64_t vi = v[i];
-      std::int32_t gei = ge[i], gii = gi[i];
-      for (std::int32_t k = 0; k < substeps; ++k) {
-        const std::int64_t drive = std::int64_t{gei} * (e_exc - vi) + std::int64_t{gii} * (e_inh - vi);
-        const std::int64_t j = (e_rest - vi) + fixed::shift_toward_zero(drive, g_shift);
-        const std::int64_t next = vi + fixed::shift_toward_zero(j * multiplier, v_shift);
-        vi = held ? vi : saturate24(next);
-        gei = fixed::decay(gei, dge);
-        gii = fixed::decay(gii, dgi);
-      }
-      v[i] = static_cast<std::int32_t>(vi);
-      ge[i] = gei;
-      gi[i] = gii;
     }
+    // The usual substep counts have their own loops, unrolled at compile time (state stays in
+    // registers across substeps); any other count runs one substep per pass. Both vectorise.
+    const Membrane m{c.e_rest, c.e_exc, c.e_inh, c.multiplier, c.dge, c.dgi, c.conductance_shift, c.membrane_shift};
+    if (substeps == 1) return euler_substeps<1>(m, n, v, ge, gi, held);
+    if (substeps == 2) return euler_substeps<2>(m, n, v, ge, gi, held);
+    for (std::int32_t k = 0; k < substeps; ++k) euler_substeps<1>(m, n, v, ge, gi, held);
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
@@ -183,6 +178,34 @@ struct FixedConductanceCompartment {
 
  private:
   static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
+
+  struct Membrane {
+    std::int64_t e_rest, e_exc, e_inh, multiplier;
+    std::int32_t dge, dgi;
+    int g_shift, v_shift;
+  };
+
+  // S Euler steps of every neuron; v is kept where held is all ones.
+  template <int S>
+  static void euler_substeps(const Membrane m, std::size_t n, std::int32_t* __restrict v, std::int32_t* __restrict ge,
+                             std::int32_t* __restrict gi, const std::int32_t* __restrict held) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::int64_t vi = v[i];
+      std::int32_t gei = ge[i], gii = gi[i];
+      const std::int64_t keep = held[i];  // sign-extended mask
+      for (int k = 0; k < S; ++k) {
+        const std::int64_t drive = std::int64_t{gei} * (m.e_exc - vi) + std::int64_t{gii} * (m.e_inh - vi);
+        const std::int64_t j = (m.e_rest - vi) + fixed::shift_toward_zero(drive, m.g_shift);
+        const std::int64_t next = saturate24(vi + fixed::shift_toward_zero(j * m.multiplier, m.v_shift));
+        vi = (vi & keep) | (next & ~keep);
+        gei = fixed::decay(gei, m.dge);
+        gii = fixed::decay(gii, m.dgi);
+      }
+      v[i] = static_cast<std::int32_t>(vi);
+      ge[i] = gei;
+      gi[i] = gii;
+    }
+  }
 
   static std::int64_t saturate24(std::int64_t x) {
     return x > fixed::kStateMax ? fixed::kStateMax : x < -fixed::kStateMax ? -fixed::kStateMax : x;
