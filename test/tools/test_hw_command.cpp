@@ -144,6 +144,35 @@ TEST_F(HwCommand, TheNoiseFloorAddsTheFloatModelOnAnotherDrawAndChangesNoOtherRo
   }
 }
 
+TEST_F(HwCommand, ProgrammableNeuronsAddTheConductanceProgramAndPriceIt) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  EXPECT_EQ(json::parse(read_text(out() / "hardware_comparison.json")).at("energy").at("model"), "fixed_current");
+  const fs::path folder = suite_ / "loihi2";
+  fs::remove_all(folder);
+  fs::copy(out(), folder, fs::copy_options::recursive);
+  std::vector<std::string> arguments = compare_arguments(folder, "2");
+  arguments.insert(arguments.end(), {"--profile", "loihi2"});
+  const Finished f = run_program(arguments, suite_ / "logs-loihi2");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto results = ensemble::check_results_file(folder / "results_fixed.json");
+  std::vector<std::string> methods;
+  for (const auto& entry : results.at("results")) methods.push_back(entry.at("method"));
+  EXPECT_EQ(methods, (std::vector<std::string>{"ensemble-snn-float-conductance", "ensemble-snn-float-current",
+                                               "ensemble-snn-fixed-current", "ensemble-snn-fixed-conductance"}));
+  // The float reference does not depend on the chip: its kept answers serve here too, unchanged.
+  EXPECT_EQ(results.at("results")[0], ensemble::check_results_file(out() / "results_fixed.json").at("results")[0]);
+  const json comparison = json::parse(read_text(folder / "hardware_comparison.json"));
+  EXPECT_EQ(comparison.at("profile"), "loihi2");
+  EXPECT_EQ(comparison.at("backends")[3].at("backend"), "fixed_conductance");
+  EXPECT_GT(comparison.at("backends")[3].at("spikes_per_query").get<double>(), 0.0);
+  EXPECT_EQ(comparison.at("energy").at("model"), "fixed_conductance");
+  EXPECT_GT(comparison.at("energy").at("dynamic_energy_per_query_j").get<double>(), 0.0);
+  for (int block : {1, 2})
+    EXPECT_TRUE(fs::exists(folder / "counts" / ("hw-fixed_conductance-000" + std::to_string(block) + ".nsc")));
+  const json report = json::parse(read_text(folder / "hardware" / "hardware_report.json"));
+  EXPECT_EQ(report.at("experts")[0].at("conductance_quantisation").at("populations")[0].at("substeps"), 2);
+}
+
 TEST_F(HwCommand, CompileWritesTheHardwareReportOfEveryTrainedExpert) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
   const fs::path report_folder = suite_ / "compiled";

@@ -33,6 +33,15 @@ inline constexpr std::int32_t wrap(std::int64_t x, int bits) {
   return static_cast<std::int32_t>(static_cast<std::int64_t>(static_cast<std::uint64_t>(x) << unused) >> unused);
 }
 
+// One step's dendritic sum: the integer synapses' sum plus float input truncated toward zero
+// (clamped to +-1e9 first, so that the conversion is defined), wrapped to the accumulator's width
+// (`unused_bits` = 32 - width). Branch-free, so that the loops calling it vectorise.
+inline std::int32_t dendritic_sum(std::int32_t integer_sum, float float_sum, int unused_bits) {
+  const float f = float_sum > 1.0e9f ? 1.0e9f : float_sum < -1.0e9f ? -1.0e9f : float_sum;
+  const std::uint32_t sum = static_cast<std::uint32_t>(integer_sum) + static_cast<std::uint32_t>(static_cast<std::int32_t>(f));
+  return static_cast<std::int32_t>(sum << unused_bits) >> unused_bits;
+}
+
 // Clamps x to the symmetric range +-(2^(bits-1) - 1).
 inline constexpr std::int32_t saturate(std::int64_t x, int bits) {
   const std::int64_t max = (std::int64_t{1} << (bits - 1)) - 1;

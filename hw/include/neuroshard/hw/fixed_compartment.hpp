@@ -100,10 +100,7 @@ struct FixedCompartment {
     const std::int32_t du = c.du, dv = c.dv, bias = c.bias, v_min = c.v_min;
     const int unused_bits = 32 - c.accumulator_bits;
     for (std::size_t i = 0; i < n; ++i) {
-      const float fi = facc[i];
-      const float f = fi > 1.0e9f ? 1.0e9f : fi < -1.0e9f ? -1.0e9f : fi;
-      const std::uint32_t sum = static_cast<std::uint32_t>(acc[i]) + static_cast<std::uint32_t>(static_cast<std::int32_t>(f));
-      const std::int32_t a = static_cast<std::int32_t>(sum << unused_bits) >> unused_bits;  // wrap to the accumulator width
+      const std::int32_t a = fixed::dendritic_sum(acc[i], facc[i], unused_bits);
       acc[i] = a;
       facc[i] = 0.f;
       active[i] = static_cast<std::uint8_t>((a | u[i] | v[i] | bias) != 0);

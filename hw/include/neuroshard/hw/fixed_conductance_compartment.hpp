@@ -217,11 +217,7 @@ struct FixedConductanceCompartment {
                            std::int32_t* __restrict g) {
     const int unused_bits = 32 - accumulator_bits;
     for (std::size_t i = 0; i < n; ++i) {
-      const float fi = facc[i];
-      const float f = fi > 1.0e9f ? 1.0e9f : fi < -1.0e9f ? -1.0e9f : fi;
-      const std::uint32_t sum = static_cast<std::uint32_t>(acc[i]) + static_cast<std::uint32_t>(static_cast<std::int32_t>(f));
-      const std::int32_t a = static_cast<std::int32_t>(sum << unused_bits) >> unused_bits;
-      g[i] = static_cast<std::int32_t>(saturate24(std::int64_t{g[i]} + a));
+      g[i] = static_cast<std::int32_t>(saturate24(std::int64_t{g[i]} + fixed::dendritic_sum(acc[i], facc[i], unused_bits)));
       acc[i] = 0;
       facc[i] = 0.f;
     }
