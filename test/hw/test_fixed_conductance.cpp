@@ -301,3 +301,4 @@ TEST(FixedConductance, ExpertAgreesWithTheFloatConductanceModel) {
   EXPECT_GT(total, 40u);
   EXPECT_LE(difference, total / 10);  // measured: 12 of 188
 }
+

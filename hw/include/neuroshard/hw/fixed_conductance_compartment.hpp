@@ -81,7 +81,8 @@ struct FixedConductanceCompartment {
     for (std::int32_t t : p.thresholds) require_range("threshold", t, -fixed::kStateMax, fixed::kStateMax);
     require_range("dge", p.dge, 0, fixed::kDecayUnity - 1);
     require_range("dgi", p.dgi, 0, fixed::kDecayUnity - 1);
-    require_range("conductance_shift", p.conductance_shift, 0, 20);
+    // >= 12 bounds |J| by 2^37, so that J * multiplier fits 64 bits with room to spare.
+    require_range("conductance_shift", p.conductance_shift, 12, 20);
     require_range("membrane_multiplier", p.membrane_multiplier, 0, 0xFFFF);
     require_range("membrane_shift", p.membrane_shift, 0, 40);
     require_range("substeps", p.substeps, 1, 64);
