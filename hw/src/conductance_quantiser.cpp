@@ -101,9 +101,7 @@ FixedConductanceExpert quantise_conductance(const ExpertNetwork& e, const Curren
   if (!profile.neurons.programmable_neurons)
     fail_parameter("the conductance-based expert needs programmable neurons; profile '{}' has none (use the "
                    "current-based mapping)", profile.name);
-  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
-    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
-                   o.weight_bits);
+  require_weight_bits(profile, o);
   const double ratio = mapped.dt_ms / e.dt_ms;
   const auto substeps = static_cast<std::int32_t>(std::llround(ratio));
   if (substeps < 1 || std::abs(ratio - substeps) > 1e-9)
@@ -134,22 +132,10 @@ FixedConductanceExpert quantise_conductance(const ExpertNetwork& e, const Curren
 
   // Synapse groups: conductance jumps in g units of their target.
   const double g_unit = std::ldexp(1.0, kConductanceShift);
-  const std::size_t rows = e.inputs(), cols = e.excitatory_size();
-  std::vector<double> units(rows * cols);
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t j = 0; j < cols; ++j)
-      units[i * cols + j] = double(e.input_weights(Eigen::Index(i), Eigen::Index(j))) * g_unit;
-  auto input = quantise_group("input -> excitatory g_e", units, g_unit, o.weight_bits, o.rounding);
-  input.report.worst_case_step_input = column_worst_case(input.mantissas, input.exponent, rows, cols);
-  f.input.mantissas.resize(Eigen::Index(rows), Eigen::Index(cols));
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t j = 0; j < cols; ++j) f.input.mantissas(Eigen::Index(i), Eigen::Index(j)) = input.mantissas[i * cols + j];
-  f.input.exponent = input.exponent;
-  f.input.delay_steps = mapped.input_delay_steps;
-  for (Eigen::Index k = 0; k < f.input.delay_steps.size(); ++k)
-    if (f.input.delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)
-      fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", f.input.delay_steps.data()[k],
-                     profile.neurons.max_axon_delay_steps);
+  const std::size_t cols = e.excitatory_size();
+  auto [input_synapses, input] =
+      quantise_dense("input -> excitatory g_e", e.input_weights, g_unit, mapped.input_delay_steps, profile, o);
+  f.input = std::move(input_synapses);
 
   const double ei_units = double(e.excitatory_to_inhibitory) * g_unit;
   auto ei = quantise_group("excitatory -> inhibitory g_e", std::span<const double>(&ei_units, 1), g_unit, o.weight_bits,

@@ -141,9 +141,7 @@ std::int64_t round_weight(double x, WeightRounding rounding) {
 
 FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, const QuantiserOptions& o,
                      std::span<const std::int32_t> excitatory_core) {
-  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
-    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
-                   o.weight_bits);
+  require_weight_bits(profile, o);
   if (!excitatory_core.empty() && excitatory_core.size() != c.excitatory_size())
     fail_parameter("excitatory_core has {} entries, expected {} (one per excitatory neuron)", excitatory_core.size(),
                    c.excitatory_size());
@@ -202,22 +200,10 @@ FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, con
   population(ci, pi, f.inhibitory, {});
 
   // Synapse groups, each in its target's scale.
-  const std::size_t rows = c.inputs(), cols = c.excitatory_size();
-  std::vector<double> units(rows * cols);
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t j = 0; j < cols; ++j)
-      units[i * cols + j] = double(c.input_weights(Eigen::Index(i), Eigen::Index(j))) * pe.scale_per_mv;
-  auto input = quantise_group("input -> excitatory", units, pe.scale_per_mv, o.weight_bits, o.rounding);
-  input.report.worst_case_step_input = column_worst_case(input.mantissas, input.exponent, rows, cols);
-  f.input.mantissas.resize(Eigen::Index(rows), Eigen::Index(cols));
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t j = 0; j < cols; ++j) f.input.mantissas(Eigen::Index(i), Eigen::Index(j)) = input.mantissas[i * cols + j];
-  f.input.exponent = input.exponent;
-  f.input.delay_steps = c.input_delay_steps;
-  for (Eigen::Index k = 0; k < f.input.delay_steps.size(); ++k)
-    if (f.input.delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)
-      fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", f.input.delay_steps.data()[k],
-                     profile.neurons.max_axon_delay_steps);
+  const std::size_t cols = c.excitatory_size();
+  auto [input_synapses, input] =
+      quantise_dense("input -> excitatory", c.input_weights, pe.scale_per_mv, c.input_delay_steps, profile, o);
+  f.input = std::move(input_synapses);
 
   const double ei_units = double(c.excitatory_to_inhibitory) * pi.scale_per_mv;
   auto ei = quantise_group("excitatory -> inhibitory", std::span<const double>(&ei_units, 1), pi.scale_per_mv,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neuroshard/core/error.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 
 namespace neuroshard::hw {
@@ -61,6 +62,34 @@ std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int e
     worst = std::max(worst, sum);
   }
   return worst;
+}
+
+void require_weight_bits(const ResourceProfile& profile, const QuantiserOptions& o) {
+  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
+    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
+                   o.weight_bits);
+}
+
+QuantisedDense quantise_dense(std::string name, const Eigen::MatrixXf& weights, double units_per_value,
+                              const IntMatrix& delay_steps, const ResourceProfile& profile, const QuantiserOptions& o) {
+  const auto rows = static_cast<std::size_t>(weights.rows()), cols = static_cast<std::size_t>(weights.cols());
+  std::vector<double> units(rows * cols);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      units[i * cols + j] = double(weights(Eigen::Index(i), Eigen::Index(j))) * units_per_value;
+  QuantisedDense d{{}, quantise_group(std::move(name), units, units_per_value, o.weight_bits, o.rounding)};
+  QuantisedGroup& g = d.group;
+  g.report.worst_case_step_input = column_worst_case(g.mantissas, g.exponent, rows, cols);
+  d.synapses.mantissas.resize(Eigen::Index(rows), Eigen::Index(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j) d.synapses.mantissas(Eigen::Index(i), Eigen::Index(j)) = g.mantissas[i * cols + j];
+  d.synapses.exponent = g.exponent;
+  d.synapses.delay_steps = delay_steps;
+  for (Eigen::Index k = 0; k < delay_steps.size(); ++k)
+    if (delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)
+      fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", delay_steps.data()[k],
+                     profile.neurons.max_axon_delay_steps);
+  return d;
 }
 
 }  // namespace neuroshard::hw

@@ -7,7 +7,11 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/quantiser.hpp"
+#include "neuroshard/hw/resource_profile.hpp"
 
 namespace neuroshard::hw {
 
@@ -28,5 +32,18 @@ QuantisedGroup quantise_group(std::string name, std::span<const double> units, d
 // The largest sum of |weight| into one target: every source of a (rows x cols, row-major) group
 // firing in the same step.
 std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int exponent, std::size_t rows, std::size_t cols);
+
+// Throws ParameterError unless the options' weight bits are within the profile's.
+void require_weight_bits(const ResourceProfile& profile, const QuantiserOptions& options);
+
+// A dense group (sources x targets) of weights times `units_per_value`, quantised, with its
+// delays (checked against the profile's axon delays) and the worst case of one step's input.
+struct QuantisedDense {
+  FixedDense synapses;
+  QuantisedGroup group;
+};
+QuantisedDense quantise_dense(std::string name, const Eigen::MatrixXf& weights, double units_per_value,
+                              const IntMatrix& delay_steps, const ResourceProfile& profile,
+                              const QuantiserOptions& options);
 
 }  // namespace neuroshard::hw
