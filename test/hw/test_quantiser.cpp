@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "neuroshard/hw/conductance_quantiser.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/hw/threshold_clustering.hpp"
@@ -166,4 +167,71 @@ TEST(ThresholdClustering, OptimalOneDimensionalLevels) {
   EXPECT_EQ(cluster_levels(std::vector<std::int32_t>{0, 0, 0, 9, 100}, 2), (std::vector<std::int32_t>{2, 2, 2, 2, 100}));
   EXPECT_EQ(distinct_count(v), 7u);
   EXPECT_THROW(cluster_levels(v, 0), ParameterError);
+}
+
+// The conductance program's constants for the reference expert, worked out by hand
+// (docs/hardware.md section 1b): 2^16 units per mV (v_init = -105 mV: 2^23 / 105 = 79,891 lies
+// between 2^16 and 2^17), 2^13 units per leak conductance, dt/tau_m = 0.001 as 33554 / 2^25
+// (0.001 x 2^26 = 67,109 would not fit 16 bits) and 0.01 as 41943 / 2^22, dge = round(4096 x 0.1)
+// = 410, dgi = round(4096 x 0.2) = 819, exc -> inh 10.4 x 2^13 = 85,196.8 -> 166 << (6 + 3),
+// inh -> exc 17 x 2^13 = 139,264 = 136 << (6 + 4) exactly; 0.2 ms hardware step, 2 substeps,
+// refractory 25 and 10 steps, hold-off 250 steps; thresholds -72 + theta mV.
+TEST(ConductanceQuantiser, ReferenceConstantsByHand) {
+  ExpertNetwork e;
+  e.input_weights = Eigen::MatrixXf::Constant(4, 3, 0.25f);
+  e.input_weights(0, 0) = 1.0f;
+  e.input_delays_ms = Eigen::MatrixXf::Constant(4, 3, 9.8f);
+  e.theta_mv = {20.0f, 25.5f, 35.0f};
+  const ResourceProfile profile = builtin_profile("loihi2");
+  const CurrentExpert mapped = map_to_current(e, profile);
+  ASSERT_DOUBLE_EQ(mapped.dt_ms, 0.2);
+  const FixedConductanceExpert f = quantise_conductance(e, mapped, profile);
+  const auto& x = f.excitatory;
+  EXPECT_EQ(x.e_rest, -65 * 65536);
+  EXPECT_EQ(x.e_exc, 0);
+  EXPECT_EQ(x.e_inh, -100 * 65536);
+  EXPECT_EQ(x.v_init, -105 * 65536);
+  EXPECT_EQ(x.thresholds, (std::vector<std::int32_t>{-52 * 65536, -46 * 65536 - 32768, -37 * 65536}));
+  EXPECT_EQ(x.conductance_shift, 13);
+  EXPECT_EQ(x.membrane_multiplier, 33554);
+  EXPECT_EQ(x.membrane_shift, 25);
+  EXPECT_EQ(x.dge, 410);
+  EXPECT_EQ(x.dgi, 819);
+  EXPECT_EQ(x.substeps, 2);
+  EXPECT_EQ(x.refractory_steps, 25);
+  EXPECT_EQ(x.holdoff_steps, 250);
+  const auto& y = f.inhibitory;
+  EXPECT_EQ(y.thresholds, (std::vector<std::int32_t>{-40 * 65536}));
+  EXPECT_EQ(y.v_reset, -45 * 65536);
+  EXPECT_EQ(y.membrane_multiplier, 41943);
+  EXPECT_EQ(y.membrane_shift, 22);
+  EXPECT_EQ(y.refractory_steps, 10);
+  EXPECT_EQ(y.holdoff_steps, 0);
+  EXPECT_EQ(f.excitatory_to_inhibitory.mantissa, 166);
+  EXPECT_EQ(f.excitatory_to_inhibitory.exponent, 3);
+  EXPECT_EQ(f.inhibitory_to_excitatory.mantissa, 136);
+  EXPECT_EQ(f.inhibitory_to_excitatory.exponent, 4);
+  // Input weights: the largest (1.0 = 8192 units) needs exponent 0 (255 << 5 = 8160 is too small):
+  // 1.0 -> 128 << 6, 0.25 -> 32 << 6; delays 9.8 ms -> 49 steps of 0.2 ms.
+  EXPECT_EQ(f.input.exponent, 0);
+  EXPECT_EQ(f.input.mantissas(0, 0), 128);
+  EXPECT_EQ(f.input.mantissas(3, 2), 32);
+  EXPECT_EQ(f.input.delay_steps(1, 1), 49);
+  EXPECT_EQ(f.report.populations[0].scale_per_mv, 65536.0);
+  EXPECT_NEAR(f.report.populations[0].membrane_relative_error, 33554.0 / 33554.432 - 1.0, 1e-12);
+}
+
+TEST(ConductanceQuantiser, NeedsProgrammableNeurons) {
+  ExpertNetwork e;
+  e.input_weights = Eigen::MatrixXf::Constant(2, 2, 0.5f);
+  e.input_delays_ms = Eigen::MatrixXf::Zero(2, 2);
+  e.theta_mv = {20.0f, 20.0f};
+  const ResourceProfile loihi1 = builtin_profile("loihi1");
+  try {
+    quantise_conductance(e, map_to_current(e, loihi1), loihi1);
+    FAIL() << "expected an error";
+  } catch (const ParameterError& error) {
+    EXPECT_NE(std::string(error.what()).find("needs programmable neurons; profile 'loihi1' has none"), std::string::npos)
+        << error.what();
+  }
 }
