@@ -7,7 +7,7 @@
 
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/models/integration.hpp"
-#include "weight_groups.hpp"
+#include "quantisation_common.hpp"
 
 namespace neuroshard::hw {
 
@@ -18,8 +18,6 @@ namespace {
 constexpr int kConductanceShift = 13;
 constexpr std::int32_t kMultiplierMax = 0xFFFF;  // 16-bit membrane multiplier
 constexpr int kMembraneShiftMax = 40;
-
-std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
 
 struct Potential {
   const char* what;
@@ -34,13 +32,6 @@ double voltage_scale(const std::vector<Potential>& potentials, std::string& reas
   const int k = std::abs(widest->mv) > 0 ? int(std::floor(std::log2(fixed::kStateMax / std::abs(widest->mv)))) : 16;
   reason = fmt::format("the largest power of two at which {} ({} mV) fits 24 bits", widest->what, widest->mv);
   return std::ldexp(1.0, std::min(k, 20));
-}
-
-std::int32_t conductance_decay(double factor, double& relative_error) {
-  const double d = 1.0 - factor;
-  const std::int32_t q = std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1);
-  relative_error = d > 0 ? (q / double(fixed::kDecayUnity) - d) / d : 0.0;
-  return q;
 }
 
 // dt / tau_m as multiplier / 2^shift with the multiplier in 16 bits, the shift as large as it allows.
@@ -81,10 +72,10 @@ ConductancePopulationQuantisation quantise_population(const PopulationSource& sr
   }
   r.distinct_thresholds = std::set<std::int32_t>(p.thresholds.begin(), p.thresholds.end()).size();
   p.conductance_shift = r.conductance_shift = kConductanceShift;
-  p.dge = r.dge = conductance_decay(models::decay_factor(src.conductances, src.tau_ge, reference_dt, "tau_ge_ms"),
-                                    r.dge_relative_error);
-  p.dgi = r.dgi = conductance_decay(models::decay_factor(src.conductances, src.tau_gi, reference_dt, "tau_gi_ms"),
-                                    r.dgi_relative_error);
+  p.dge = r.dge = quantise_decay(1 - models::decay_factor(src.conductances, src.tau_ge, reference_dt, "tau_ge_ms"),
+                                 r.dge_relative_error);
+  p.dgi = r.dgi = quantise_decay(1 - models::decay_factor(src.conductances, src.tau_gi, reference_dt, "tau_gi_ms"),
+                                 r.dgi_relative_error);
   membrane_rate(reference_dt / src.tau_m, p, r);
   p.substeps = r.substeps = substeps;
   p.refractory_steps = r.refractory_steps = models::duration_steps(src.refractory_ms, hw_dt, "refractory_ms");

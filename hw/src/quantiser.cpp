@@ -8,13 +8,11 @@
 
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/threshold_clustering.hpp"
-#include "weight_groups.hpp"
+#include "quantisation_common.hpp"
 
 namespace neuroshard::hw {
 
 namespace {
-
-std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
 
 struct ScaleLimit {
   const char* what;
@@ -47,11 +45,8 @@ double safe_ratio(double limit, double magnitude) {
 }
 
 void quantise_decays(double du, double dv, FixedCompartment::Parameters& p, PopulationQuantisation& r) {
-  const auto decay = [](double d) { return std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1); };
-  p.du = r.du = decay(du);
-  p.dv = r.dv = decay(dv);
-  r.du_relative_error = du > 0 ? (p.du / double(fixed::kDecayUnity) - du) / du : 0.0;
-  r.dv_relative_error = dv > 0 ? (p.dv / double(fixed::kDecayUnity) - dv) / dv : 0.0;
+  p.du = r.du = quantise_decay(du, r.du_relative_error);
+  p.dv = r.dv = quantise_decay(dv, r.dv_relative_error);
 }
 
 void quantise_bias(double bias_mv, double scale, FixedCompartment::Parameters& p, PopulationQuantisation& r) {

@@ -3,6 +3,7 @@
 // says what was expected, so that a user can fix the input without reading the source.
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,6 +32,9 @@ inline void require_positive(std::string_view name, double value) {
 }
 inline void require_non_negative(std::string_view name, double value) {
   if (!(value >= 0.0)) fail_parameter("{} must be >= 0, got {}", name, value);
+}
+inline void require_in_range(std::string_view name, std::int64_t value, std::int64_t lo, std::int64_t hi) {
+  if (value < lo || value > hi) fail_parameter("{} must be in {} .. {}, got {}", name, lo, hi, value);
 }
 
 }  // namespace neuroshard

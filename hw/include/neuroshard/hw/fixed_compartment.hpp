@@ -53,18 +53,18 @@ struct FixedCompartment {
   };
 
   static Constants derive(const Parameters& p, double) {
-    require_range("du", p.du, 0, fixed::kDecayUnity - 1);
-    require_range("dv", p.dv, 0, fixed::kDecayUnity - 1);
-    for (std::int32_t m : p.threshold_mantissas) require_range("threshold_mantissa", m, 0, fixed::kThresholdMantissaMax);
+    require_in_range("du", p.du, 0, fixed::kDecayUnity - 1);
+    require_in_range("dv", p.dv, 0, fixed::kDecayUnity - 1);
+    for (std::int32_t m : p.threshold_mantissas) require_in_range("threshold_mantissa", m, 0, fixed::kThresholdMantissaMax);
     if (p.threshold_mantissas.empty()) fail_parameter("threshold_mantissas must hold one value or one per neuron, got none");
-    require_range("bias_mantissa", p.bias_mantissa, -fixed::kBiasMantissaMax - 1, fixed::kBiasMantissaMax);
-    require_range("bias_exponent", p.bias_exponent, 0, fixed::kBiasExponentMax);
-    require_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
-    require_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
-    require_range("v_min", p.v_min, -fixed::kStateMax, 0);
-    require_range("u_init", p.u_init, -fixed::kStateMax - 1, fixed::kStateMax);
-    require_range("v_init", p.v_init, -fixed::kStateMax, fixed::kStateMax);
-    require_range("accumulator_bits", p.accumulator_bits, 2, 32);
+    require_in_range("bias_mantissa", p.bias_mantissa, -fixed::kBiasMantissaMax - 1, fixed::kBiasMantissaMax);
+    require_in_range("bias_exponent", p.bias_exponent, 0, fixed::kBiasExponentMax);
+    require_in_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
+    require_in_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
+    require_in_range("v_min", p.v_min, -fixed::kStateMax, 0);
+    require_in_range("u_init", p.u_init, -fixed::kStateMax - 1, fixed::kStateMax);
+    require_in_range("v_init", p.v_init, -fixed::kStateMax, fixed::kStateMax);
+    require_in_range("accumulator_bits", p.accumulator_bits, 2, 32);
     return {p.du, p.dv, fixed::bias_value(p.bias_mantissa, p.bias_exponent), p.refractory_steps, p.holdoff_steps,
             p.v_min, p.accumulator_bits};
   }
@@ -155,10 +155,6 @@ struct FixedCompartment {
 
  private:
   static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
-
-  static void require_range(std::string_view field, std::int64_t value, std::int64_t lo, std::int64_t hi) {
-    if (value < lo || value > hi) fail_parameter("{} must be in {} .. {}, got {}", field, lo, hi, value);
-  }
 };
 
 static_assert(NeuronModel<FixedCompartment>);

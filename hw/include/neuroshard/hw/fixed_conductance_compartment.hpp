@@ -66,7 +66,6 @@ struct FixedConductanceCompartment {
   struct State {
     std::vector<std::int32_t> v, ge, gi, threshold;
     std::vector<std::int32_t> refractory_left, since_spike;
-    std::vector<std::int32_t> held;                           // this step: -1 while refractory, else 0
     std::vector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
     std::vector<float> float_e, float_i;                      // float projections add here
     std::vector<std::uint8_t> active;                         // 1 if the last update had any work to do
@@ -76,19 +75,19 @@ struct FixedConductanceCompartment {
     using Field = std::pair<std::string_view, std::int32_t>;
     for (const auto& [field, value] : std::initializer_list<Field>{
              {"e_rest", p.e_rest}, {"e_exc", p.e_exc}, {"e_inh", p.e_inh}, {"v_reset", p.v_reset}, {"v_init", p.v_init}})
-      require_range(field, value, -fixed::kStateMax, fixed::kStateMax);
+      require_in_range(field, value, -fixed::kStateMax, fixed::kStateMax);
     if (p.thresholds.empty()) fail_parameter("thresholds must hold one value or one per neuron, got none");
-    for (std::int32_t t : p.thresholds) require_range("threshold", t, -fixed::kStateMax, fixed::kStateMax);
-    require_range("dge", p.dge, 0, fixed::kDecayUnity - 1);
-    require_range("dgi", p.dgi, 0, fixed::kDecayUnity - 1);
+    for (std::int32_t t : p.thresholds) require_in_range("threshold", t, -fixed::kStateMax, fixed::kStateMax);
+    require_in_range("dge", p.dge, 0, fixed::kDecayUnity - 1);
+    require_in_range("dgi", p.dgi, 0, fixed::kDecayUnity - 1);
     // >= 12 bounds |J| by 2^37, so that J * multiplier fits 64 bits with room to spare.
-    require_range("conductance_shift", p.conductance_shift, 12, 20);
-    require_range("membrane_multiplier", p.membrane_multiplier, 0, 0xFFFF);
-    require_range("membrane_shift", p.membrane_shift, 0, 40);
-    require_range("substeps", p.substeps, 1, 64);
-    require_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
-    require_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
-    require_range("accumulator_bits", p.accumulator_bits, 2, 32);
+    require_in_range("conductance_shift", p.conductance_shift, 12, 20);
+    require_in_range("membrane_multiplier", p.membrane_multiplier, 0, 0xFFFF);
+    require_in_range("membrane_shift", p.membrane_shift, 0, 40);
+    require_in_range("substeps", p.substeps, 1, 64);
+    require_in_range("refractory_steps", p.refractory_steps, 0, 1 << 20);
+    require_in_range("holdoff_steps", p.holdoff_steps, 0, 1 << 28);
+    require_in_range("accumulator_bits", p.accumulator_bits, 2, 32);
     return {p.e_rest,           p.e_exc,           p.e_inh,          p.v_reset,           p.dge,
             p.dgi,              p.membrane_multiplier, p.substeps,   p.refractory_steps,  p.holdoff_steps,
             p.conductance_shift, p.membrane_shift, p.accumulator_bits};
@@ -105,7 +104,6 @@ struct FixedConductanceCompartment {
     for (std::size_t i = 0; i < n; ++i) s.threshold[i] = p.thresholds[p.thresholds.size() == 1 ? 0 : i];
     s.refractory_left.assign(n, 0);
     s.since_spike.assign(n, 0);  // as the reference's timer: the hold-off applies from the start too
-    s.held.assign(n, 0);
     s.accumulator_e.assign(n, 0);
     s.accumulator_i.assign(n, 0);
     s.float_e.assign(n, 0.f);
@@ -121,24 +119,20 @@ struct FixedConductanceCompartment {
     std::int32_t* __restrict gi = s.gi.data();
     std::int32_t* __restrict left = s.refractory_left.data();
     std::int32_t* __restrict since = s.since_spike.data();
-    std::int32_t* __restrict held = s.held.data();
     std::uint8_t* __restrict active = s.active.data();
     gather_input(n, c.accumulator_bits, s.accumulator_e.data(), s.float_e.data(), ge);
     gather_input(n, c.accumulator_bits, s.accumulator_i.data(), s.float_i.data(), gi);
     const std::int32_t e_rest32 = c.e_rest, substeps = c.substeps;
     for (std::size_t i = 0; i < n; ++i) active[i] = static_cast<std::uint8_t>((ge[i] | gi[i] | (v[i] ^ e_rest32)) != 0);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::int32_t l = left[i];
-      held[i] = l > 1 ? -1 : 0;  // all bits: a mask for the voltage update
-      left[i] = l > 0 ? l - 1 : 0;
+      left[i] = left[i] > 0 ? left[i] - 1 : 0;  // v is held this step while the count is still > 0
       since[i] += since[i] < kLongAgo ? 1 : 0;
     }
     // The usual substep counts have their own loops, unrolled at compile time (state stays in
     // registers across substeps); any other count runs one substep per pass. Both vectorise.
-    const Membrane m{c.e_rest, c.e_exc, c.e_inh, c.multiplier, c.dge, c.dgi, c.conductance_shift, c.membrane_shift};
-    if (substeps == 1) return euler_substeps<1>(m, n, v, ge, gi, held);
-    if (substeps == 2) return euler_substeps<2>(m, n, v, ge, gi, held);
-    for (std::int32_t k = 0; k < substeps; ++k) euler_substeps<1>(m, n, v, ge, gi, held);
+    if (substeps == 1) return euler_substeps<1>(c, n, v, ge, gi, left);
+    if (substeps == 2) return euler_substeps<2>(c, n, v, ge, gi, left);
+    for (std::int32_t k = 0; k < substeps; ++k) euler_substeps<1>(c, n, v, ge, gi, left);
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
@@ -180,36 +174,29 @@ struct FixedConductanceCompartment {
  private:
   static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
 
-  struct Membrane {
-    std::int64_t e_rest, e_exc, e_inh, multiplier;
-    std::int32_t dge, dgi;
-    int g_shift, v_shift;
-  };
-
-  // S Euler steps of every neuron; v is kept where held is all ones.
+  // S Euler steps of every neuron; v is kept where the refractory count is > 0. The constants
+  // come by value, so that stores to the state cannot alias them and they stay in registers.
   template <int S>
-  static void euler_substeps(const Membrane m, std::size_t n, std::int32_t* __restrict v, std::int32_t* __restrict ge,
-                             std::int32_t* __restrict gi, const std::int32_t* __restrict held) {
+  static void euler_substeps(const Constants c, std::size_t n, std::int32_t* __restrict v, std::int32_t* __restrict ge,
+                             std::int32_t* __restrict gi, const std::int32_t* __restrict left) {
+    const std::int64_t e_rest = c.e_rest, e_exc = c.e_exc, e_inh = c.e_inh, multiplier = c.multiplier;
     for (std::size_t i = 0; i < n; ++i) {
       std::int64_t vi = v[i];
       std::int32_t gei = ge[i], gii = gi[i];
-      const std::int64_t keep = held[i];  // sign-extended mask
+      const std::int64_t keep = left[i] > 0 ? -1 : 0;  // all bits while held
       for (int k = 0; k < S; ++k) {
-        const std::int64_t drive = std::int64_t{gei} * (m.e_exc - vi) + std::int64_t{gii} * (m.e_inh - vi);
-        const std::int64_t j = (m.e_rest - vi) + fixed::shift_toward_zero(drive, m.g_shift);
-        const std::int64_t next = saturate24(vi + fixed::shift_toward_zero(j * m.multiplier, m.v_shift));
+        const std::int64_t drive = std::int64_t{gei} * (e_exc - vi) + std::int64_t{gii} * (e_inh - vi);
+        const std::int64_t j = (e_rest - vi) + fixed::shift_toward_zero(drive, c.conductance_shift);
+        const std::int64_t next =
+            fixed::saturate(vi + fixed::shift_toward_zero(j * multiplier, c.membrane_shift), fixed::kStateBits);
         vi = (vi & keep) | (next & ~keep);
-        gei = fixed::decay(gei, m.dge);
-        gii = fixed::decay(gii, m.dgi);
+        gei = fixed::decay(gei, c.dge);
+        gii = fixed::decay(gii, c.dgi);
       }
       v[i] = static_cast<std::int32_t>(vi);
       ge[i] = gei;
       gi[i] = gii;
     }
-  }
-
-  static std::int64_t saturate24(std::int64_t x) {
-    return x > fixed::kStateMax ? fixed::kStateMax : x < -fixed::kStateMax ? -fixed::kStateMax : x;
   }
 
   // g += this step's input: the integer sum wrapped to the accumulator width, float input
@@ -218,14 +205,10 @@ struct FixedConductanceCompartment {
                            std::int32_t* __restrict g) {
     const int unused_bits = 32 - accumulator_bits;
     for (std::size_t i = 0; i < n; ++i) {
-      g[i] = static_cast<std::int32_t>(saturate24(std::int64_t{g[i]} + fixed::dendritic_sum(acc[i], facc[i], unused_bits)));
+      g[i] = fixed::saturate(std::int64_t{g[i]} + fixed::dendritic_sum(acc[i], facc[i], unused_bits), fixed::kStateBits);
       acc[i] = 0;
       facc[i] = 0.f;
     }
-  }
-
-  static void require_range(std::string_view field, std::int64_t value, std::int64_t lo, std::int64_t hi) {
-    if (value < lo || value > hi) fail_parameter("{} must be in {} .. {}, got {}", field, lo, hi, value);
   }
 };
 

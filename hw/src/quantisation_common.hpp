@@ -1,7 +1,7 @@
 #pragma once
-// Weight quantisation shared by the quantisers of both compartment kinds: one synapse group's
-// weights, already in its target's integer units, become 8-bit (or fewer) mantissas sharing one
-// exponent, with the report of what was lost.
+// What the quantisers of both compartment kinds share: rounding, the 12-bit decays, and the
+// weight groups (one group's weights, already in its target's integer units, become 8-bit or
+// fewer mantissas sharing one exponent, with the report of what was lost).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -14,6 +14,12 @@
 #include "neuroshard/hw/resource_profile.hpp"
 
 namespace neuroshard::hw {
+
+std::int32_t round_nearest(double x);
+
+// The 12-bit decay field of a per-step loss d (1 - the per-step factor): round(4096 d), clipped
+// to 0 .. 4095; `relative_error` is that of the stored loss against d.
+std::int32_t quantise_decay(double d, double& relative_error);
 
 inline constexpr std::int32_t kMantissaMagnitude = 255;
 inline constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights

@@ -1,4 +1,4 @@
-#include "weight_groups.hpp"
+#include "quantisation_common.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +7,14 @@
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 
 namespace neuroshard::hw {
+
+std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
+
+std::int32_t quantise_decay(double d, double& relative_error) {
+  const std::int32_t q = std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1);
+  relative_error = d > 0 ? (q / double(fixed::kDecayUnity) - d) / d : 0.0;
+  return q;
+}
 
 QuantisedGroup quantise_group(std::string name, std::span<const double> units, double units_per_value, int weight_bits,
                               WeightRounding rounding) {
