@@ -362,7 +362,7 @@ void BM_RecordPass(benchmark::State& state) {
   SpikeCounts counts;
   const Stopwatch clock;
   for (auto _ : state) {
-    counts = respond(c, model, images, Pass::Record);
+    counts = respond(c, model, images, Pass::Record).counts;
     benchmark::DoNotOptimize(counts.data());
   }
   Work w;

@@ -85,6 +85,11 @@ void run_compare(const HwOptions& options) {
                         "and needs 'exact'",
                         config.file.empty() ? "the built-in configuration" : config.file.string(),
                         ensemble::to_string(config.expert.query.mode));
+  // The emulated cores report spike counts per presentation, not first-spike steps.
+  if (config.fusion == ensemble::FusionRule::FirstSpike)
+    ensemble::fail_data("{}: regularisation.fusion is 'first-spike'; hw compare scores the backends' spike counts and "
+                        "needs a count rule ('mean-count', 'inverse-activity' or 'per-expert-normalised')",
+                        config.file.empty() ? "the built-in configuration" : config.file.string());
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
   InterruptibleRun interruptible(!options.no_progress, out);

@@ -36,6 +36,9 @@ void Partition::adopt(std::unique_ptr<ProjectionBase> projection) {
 SpikeCountMonitor& Partition::monitor_spike_counts(const PopulationBase& population) {
   return adopt_monitor(std::make_unique<SpikeCountMonitor>(population));
 }
+FirstSpikeMonitor& Partition::monitor_first_spikes(const PopulationBase& population) {
+  return adopt_monitor(std::make_unique<FirstSpikeMonitor>(population));
+}
 SpikeRasterMonitor& Partition::monitor_spikes(const PopulationBase& population) {
   return adopt_monitor(std::make_unique<SpikeRasterMonitor>(population));
 }

@@ -33,6 +33,12 @@ bool uses_mean_drive(const ExpertConfig& config, Pass pass) {
 }
 }  // namespace
 
+Step presentation_steps(const ExpertConfig& config, Pass pass) {
+  if (uses_mean_drive(config, pass)) return TimeGrid(config.query.dt_ms).steps(config.query.stimulus_ms);
+  const TimeGrid time(config.dt_ms);
+  return time.steps(config.stimulus_ms) + time.steps(config.rest_ms);
+}
+
 ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass)
     : config_(config),
       stimulus_ms_(uses_mean_drive(config, pass) ? config.query.stimulus_ms : config.stimulus_ms),
@@ -62,6 +68,7 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
   partition_->connect(*exc_, *inh_, "ge", models::OneToOne{config.w_exc_to_inh});
   partition_->connect(*inh_, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
   counts_ = &partition_->monitor_spike_counts(*exc_);
+  first_spikes_ = &partition_->monitor_first_spikes(*exc_);
   for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
   rates_.resize(config.inputs);
   if (config.input_gain_rule != InputGain::None && config.input_gain.size() != config.inputs)
@@ -100,6 +107,7 @@ std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, b
   partition_->set_learning(learning);
   rates_ = input_rates(image, config_);
   counts_->restart();
+  first_spikes_->restart(partition_->now());
   if (drive_) {
     // Connections inside the expert have no delay, so no spike of an earlier presentation is
     // still in flight: restoring the neurons restores the whole network.

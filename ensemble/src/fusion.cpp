@@ -1,8 +1,32 @@
 #include "neuroshard/ensemble/fusion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace neuroshard::ensemble {
+
+namespace {
+
+// FusionRule::FirstSpike for one query of one expert: `places` holds the per-expert-normalised
+// counts, which only order places whose earliest first spikes share a step.
+template <class Segment>
+void to_first_spike_scores(const ExpertAnswers& expert, Eigen::Index query, std::uint32_t theta_h, Segment places) {
+  const ExpertModel& model = *expert.model;
+  std::vector<std::uint16_t> earliest(model.places, kNoFirstSpike);
+  for (std::size_t e = 0; e < model.assignment.size(); ++e) {
+    const std::int32_t place = model.assignment[e];
+    if (place == kUnassigned || (theta_h > 0 && expert.activity[e] >= theta_h)) continue;
+    auto& first = earliest[static_cast<std::size_t>(place)];
+    first = std::min(first, (*expert.first_spikes)(query, static_cast<Eigen::Index>(e)));
+  }
+  const double steps = static_cast<double>(expert.presentation_steps);
+  for (std::size_t p = 0; p < model.places; ++p) {
+    const auto at = static_cast<Eigen::Index>(p);
+    places(at) = earliest[p] == kNoFirstSpike ? 0.0 : (steps - earliest[p]) / steps + places(at) / (2.0 * steps);
+  }
+}
+
+}  // namespace
 
 std::vector<std::uint32_t> place_activity(const SpikeCounts& record) {
   std::vector<std::uint32_t> activity(static_cast<std::size_t>(record.cols()), 0);
@@ -15,7 +39,8 @@ std::string_view to_string(FusionRule rule) {
   switch (rule) {
     case FusionRule::MeanCount: return "mean-count";
     case FusionRule::InverseActivity: return "inverse-activity";
-    default: return "per-expert-normalised";
+    case FusionRule::PerExpertNormalised: return "per-expert-normalised";
+    default: return "first-spike";
   }
 }
 
@@ -37,6 +62,11 @@ FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place
                      model.first_place, model.first_place + model.places - 1, first_place, first_place + places - 1);
     if (expert.activity.size() != model.assignment.size() || Eigen::Index(model.assignment.size()) != counts.cols())
       fail_parameter("expert {}: record activity, assignment and query counts disagree in size", model.block);
+    if (rule == FusionRule::FirstSpike &&
+        (!expert.first_spikes || expert.first_spikes->rows() != counts.rows() ||
+         expert.first_spikes->cols() != counts.cols() || expert.presentation_steps == 0))
+      fail_parameter("expert {}: first-spike fusion needs the queries' first-spike steps ({} x {}) and the steps of a "
+                     "presentation", model.block, counts.rows(), counts.cols());
     std::vector<double> assigned(model.places, 0.0);
     for (std::int32_t place : model.assignment)
       if (place != kUnassigned) assigned[static_cast<std::size_t>(place)] += 1.0;
@@ -57,8 +87,10 @@ FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place
         fused.scores(q, offset + place) += score;
         total += score;
       }
-      if (rule == FusionRule::PerExpertNormalised && total > 0.0)
+      if ((rule == FusionRule::PerExpertNormalised || rule == FusionRule::FirstSpike) && total > 0.0)
         fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)) /= total;
+      if (rule == FusionRule::FirstSpike)
+        to_first_spike_scores(expert, q, theta_h, fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)));
     }
   }
   return fused;

@@ -91,6 +91,17 @@ json read_json(const fs::path& file, const std::string& needed_by) {
   }
 }
 
+// One expert's answers for the fusion; first spikes go along when the pass kept them.
+ExpertAnswers answers_of(const ExpertConfig& config, const ExpertModel& model, const Responses& responses,
+                         std::span<const std::uint32_t> activity) {
+  ExpertAnswers answers{&model, &responses.counts, activity};
+  if (responses.first_spikes.size() > 0) {
+    answers.first_spikes = &responses.first_spikes;
+    answers.presentation_steps = static_cast<std::size_t>(presentation_steps(config, Pass::Query));
+  }
+  return answers;
+}
+
 std::size_t own_place_recall(const ExpertModel& model, const SpikeCounts& queries, std::span<const std::uint32_t> activity,
                              std::size_t block_set_first, std::uint32_t theta_h, std::size_t& silent) {
   // The expert alone, asked the queries of its own places: how many does it answer correctly?
@@ -339,30 +350,43 @@ std::vector<ExpertModel> VprPipeline::load_experts(bool calibration, bool own_on
   return experts;
 }
 
-std::vector<SpikeCounts> VprPipeline::responses(bool calibration, Pass pass, const std::string& stage, bool own_only) {
+std::vector<Responses> VprPipeline::responses(bool calibration, Pass pass, const std::string& stage, bool own_only) {
   load_data();
   const char* name = pass == Pass::Record ? "record" : "query";
+  // Only first-spike fusion reads first spikes, and only those of the queries.
+  const bool first_spikes = pass == Pass::Query && config_.fusion == FusionRule::FirstSpike;
+  const std::string first_name = std::string(name) + "-first-spikes";
   const std::vector<const Block*> chosen = blocks_of(calibration, own_only);
   const std::vector<ExpertModel> experts = load_experts(calibration, own_only);
-  std::vector<SpikeCounts> counts(chosen.size());
+  std::vector<Responses> responses(chosen.size());
   std::vector<std::size_t> pending;
   fs::create_directories(out_ / "counts");
   for (std::size_t i = 0; i < chosen.size(); ++i) {
-    if (fs::exists(counts_file(*chosen[i], name)))
-      counts[i] = load_counts(counts_file(*chosen[i], name), counts_hash(*chosen[i], name)).counts;
-    else
+    const Block& b = *chosen[i];
+    if (!fs::exists(counts_file(b, name)) || (first_spikes && !fs::exists(counts_file(b, first_name.c_str())))) {
       pending.push_back(i);
+      continue;
+    }
+    responses[i].counts = load_counts(counts_file(b, name), counts_hash(b, name)).counts;
+    if (first_spikes)
+      responses[i].first_spikes = load_counts(counts_file(b, first_name.c_str()), counts_hash(b, first_name.c_str())).counts;
   }
   const PlaceRange& range = calibration ? config_.calibration : config_.test;
   ProgressCounter counter(progress_, stage, pending.size() * range.size());
   parallel_for(pending.size(), config_.threads, [&](std::size_t n) {
     const std::size_t i = pending[n];
+    const Block& b = *chosen[i];
     const std::vector<PlaceImage>& source = pass == Pass::Record ? data_->references.front() : data_->queries;
-    counts[i] = respond(config_.expert, experts[i], std::span(source).subspan(range.first, range.size()), pass,
-                        [&](std::size_t, std::size_t) { counter.add(); });
-    save_counts(counts_file(*chosen[i], name), {chosen[i]->index, name, counts_hash(*chosen[i], name), counts[i]});
+    responses[i] = respond(config_.expert, experts[i], std::span(source).subspan(range.first, range.size()), pass,
+                           [&](std::size_t, std::size_t) { counter.add(); });
+    if (first_spikes)
+      save_counts(counts_file(b, first_name.c_str()),
+                  {b.index, first_name, counts_hash(b, first_name.c_str()), responses[i].first_spikes});
+    else
+      responses[i].first_spikes = {};  // what a pass loaded from its file holds
+    save_counts(counts_file(b, name), {b.index, name, counts_hash(b, name), responses[i].counts});
   });
-  return counts;
+  return responses;
 }
 
 void VprPipeline::record() {
@@ -380,8 +404,9 @@ void VprPipeline::calibrate() {
   const auto queries = responses(true, Pass::Query, "calibration queries");
   std::vector<std::vector<std::uint32_t>> activity;
   std::vector<ExpertAnswers> answers;
-  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i]));
-  for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
+  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i].counts));
+  for (std::size_t i = 0; i < experts.size(); ++i)
+    answers.push_back(answers_of(config_.expert, experts[i], queries[i], activity[i]));
   const std::size_t n = config_.calibration.size();
   const OwnPlaces own = own_places(true);
   // Every theta_h scored on every rank's places; the choice is made on rank 0 and sent to all.
@@ -407,12 +432,13 @@ void VprPipeline::calibrate() {
   json per_expert = json::array();
   for (std::size_t i = 0; i < experts.size(); ++i) {
     std::size_t silent_own = 0;
-    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.calibration.first, 0, silent_own);
+    const std::size_t kept =
+        own_place_recall(experts[i], queries[i].counts, activity[i], config_.calibration.first, 0, silent_own);
     per_expert.push_back({{"expert", experts[i].block},
                           {"first_place", experts[i].first_place},
                           {"own_places_r1_kept", double(kept) / double(experts[i].places)},
-                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(n)},
-                          {"mean_spikes_per_record_image", record[i].cast<double>().sum() / double(n)}});
+                          {"mean_spikes_per_query", queries[i].counts.cast<double>().sum() / double(n)},
+                          {"mean_spikes_per_record_image", record[i].counts.cast<double>().sum() / double(n)}});
   }
   per_expert = gather_arrays(comm_, per_expert);
   if (comm_.is_root()) {
@@ -444,15 +470,17 @@ void VprPipeline::evaluate() {
   // The record pass only matters when neurons are masked or weighted by their activity: with
   // theta_h = 0 and mean-count fusion it is skipped (and so is the theta_h curve below).
   const bool record_needed = theta_h_ > 0 || config_.fusion == FusionRule::InverseActivity;
-  const auto record = record_needed ? responses(false, Pass::Record, "record") : std::vector<SpikeCounts>{};
+  const auto record = record_needed ? responses(false, Pass::Record, "record") : std::vector<Responses>{};
   const auto queries = responses(false, Pass::Query, "test queries");
   const std::size_t n = config_.test.size();
   const OwnPlaces own = own_places(false);
   std::vector<std::vector<std::uint32_t>> activity;
   std::vector<ExpertAnswers> answers;
   for (std::size_t i = 0; i < experts.size(); ++i)
-    activity.push_back(record_needed ? place_activity(record[i]) : std::vector<std::uint32_t>(config_.expert.excitatory, 0));
-  for (std::size_t i = 0; i < experts.size(); ++i) answers.push_back({&experts[i], &queries[i], activity[i]});
+    activity.push_back(record_needed ? place_activity(record[i].counts)
+                                     : std::vector<std::uint32_t>(config_.expert.excitatory, 0));
+  for (std::size_t i = 0; i < experts.size(); ++i)
+    answers.push_back(answers_of(config_.expert, experts[i], queries[i], activity[i]));
   auto fuse_at = [&](std::uint32_t theta) {
     return fuse_own(answers, config_.test.first, n, own.first, own.count, n, theta, config_.fusion);
   };
@@ -520,8 +548,9 @@ void VprPipeline::evaluate() {
   json per_expert = json::array();
   for (std::size_t i = 0; i < experts.size(); ++i) {
     std::size_t silent_kept = 0, silent_reg = 0;
-    const std::size_t kept = own_place_recall(experts[i], queries[i], activity[i], config_.test.first, 0, silent_kept);
-    const std::size_t reg = own_place_recall(experts[i], queries[i], activity[i], config_.test.first, theta_h_, silent_reg);
+    const SpikeCounts& counts = queries[i].counts;
+    const std::size_t kept = own_place_recall(experts[i], counts, activity[i], config_.test.first, 0, silent_kept);
+    const std::size_t reg = own_place_recall(experts[i], counts, activity[i], config_.test.first, theta_h_, silent_reg);
     std::size_t hyperactive = 0, assigned = 0;
     for (std::size_t e = 0; e < activity[i].size(); ++e) {
       hyperactive += theta_h_ > 0 && activity[i][e] >= theta_h_;
@@ -532,7 +561,7 @@ void VprPipeline::evaluate() {
                           {"places", experts[i].places},
                           {"own_places_r1_kept", double(kept) / double(experts[i].places)},
                           {"own_places_r1_regularised", double(reg) / double(experts[i].places)},
-                          {"mean_spikes_per_query", queries[i].cast<double>().sum() / double(n)},
+                          {"mean_spikes_per_query", counts.cast<double>().sum() / double(n)},
                           {"assigned_neurons", assigned},
                           {"hyperactive_neurons", hyperactive}});
   }
@@ -546,8 +575,8 @@ void VprPipeline::evaluate() {
       if (experts[i].assignment[e] == kUnassigned) continue;
       const std::size_t own_place = experts[i].first_place - config_.test.first + static_cast<std::size_t>(experts[i].assignment[e]);
       std::size_t fired = 0, right = 0;
-      for (Eigen::Index q = 0; q < queries[i].rows(); ++q)
-        if (queries[i](q, static_cast<Eigen::Index>(e)) > 0) {
+      for (Eigen::Index q = 0; q < queries[i].counts.rows(); ++q)
+        if (queries[i].counts(q, static_cast<Eigen::Index>(e)) > 0) {
           ++fired;
           right += static_cast<std::size_t>(q) >= (own_place > config_.tolerance ? own_place - config_.tolerance : 0) &&
                    static_cast<std::size_t>(q) <= own_place + config_.tolerance;
@@ -585,7 +614,7 @@ void VprPipeline::evaluate() {
       save_expert(file, model);
     }
     const SpikeCounts answers_single =
-        respond(single, model, std::span(data_->queries).subspan(config_.test.first, n), Pass::Query);
+        respond(single, model, std::span(data_->queries).subspan(config_.test.first, n), Pass::Query).counts;
     const std::vector<std::uint32_t> no_activity(n, 0);
     const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
     FusedScores fused = fuse(one, config_.test.first, n, 0);
@@ -666,8 +695,8 @@ VprPipeline::TestSet VprPipeline::test_set() {
   const json calibration = read_json(out_ / "calibration.json", "the test set");
   set.theta_h = config_.test_theta_h(calibration.at("theta_h").get<std::uint32_t>());
   set.experts = load_experts(false, false);
-  for (const SpikeCounts& record : responses(false, Pass::Record, "record", false))
-    set.activity.push_back(place_activity(record));
+  for (const Responses& record : responses(false, Pass::Record, "record", false))
+    set.activity.push_back(place_activity(record.counts));
   set.queries.assign(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
                      data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
   return set;

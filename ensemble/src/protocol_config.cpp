@@ -319,7 +319,8 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
     if (c.theta_h_grid.empty()) reg->fail_field("theta_h_grid", "is empty, expected at least one value");
     c.fusion = reg->choice<FusionRule>("fusion", {{"mean-count", FusionRule::MeanCount, "reference"},
                                                   {"inverse-activity", FusionRule::InverseActivity},
-                                                  {"per-expert-normalised", FusionRule::PerExpertNormalised}});
+                                                  {"per-expert-normalised", FusionRule::PerExpertNormalised},
+                                                  {"first-spike", FusionRule::FirstSpike}});
     using Transfer = ProtocolConfig::ThetaHTransfer;
     c.theta_h_transfer = reg->choice<Transfer>(
         "theta_h_transfer", {{"unchanged", Transfer::Unchanged, "reference"}, {"per-recorded-place", Transfer::PerRecordedPlace}});

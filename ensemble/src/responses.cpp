@@ -23,19 +23,28 @@ ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model
   return result;
 }
 
-SpikeCounts respond(const ExpertConfig& config, const ExpertModel& model, std::span<const PlaceImage> images, Pass pass,
-                    const ResponseProgress& progress) {
+Responses respond(const ExpertConfig& config, const ExpertModel& model, std::span<const PlaceImage> images, Pass pass,
+                  const ResponseProgress& progress) {
+  if (presentation_steps(config, pass) >= kNoFirstSpike)
+    fail_parameter("a presentation of {} steps is too long to record first spikes (at most {} steps)",
+                   presentation_steps(config, pass), kNoFirstSpike - 1);
   ExpertNetwork network(config, test_time_model(config, model), pass);
-  SpikeCounts counts(static_cast<Eigen::Index>(images.size()), static_cast<Eigen::Index>(config.excitatory));
+  const auto rows = static_cast<Eigen::Index>(images.size()), cols = static_cast<Eigen::Index>(config.excitatory);
+  Responses responses{SpikeCounts(rows, cols), FirstSpikeSteps(rows, cols)};
   constexpr std::uint32_t kMax = std::numeric_limits<std::uint16_t>::max();
   for (std::size_t q = 0; q < images.size(); ++q) {
     const auto spikes = network.present(images[q], false);
-    for (std::size_t e = 0; e < spikes.size(); ++e)
-      counts(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(e)) =
-          static_cast<std::uint16_t>(std::min(spikes[e], kMax));
+    const auto first = network.first_spikes();
+    const auto row = static_cast<Eigen::Index>(q);
+    for (std::size_t e = 0; e < spikes.size(); ++e) {
+      const auto col = static_cast<Eigen::Index>(e);
+      responses.counts(row, col) = static_cast<std::uint16_t>(std::min(spikes[e], kMax));
+      responses.first_spikes(row, col) =
+          first[e] == FirstSpikeMonitor::kNoSpike ? kNoFirstSpike : static_cast<std::uint16_t>(first[e]);
+    }
     if (progress) progress(q + 1, images.size());
   }
-  return counts;
+  return responses;
 }
 
 }  // namespace neuroshard::ensemble

@@ -39,6 +39,19 @@ TEST(Monitors, SpikeCountsPerNeuronAndRestart) {
   EXPECT_EQ(counts.total(), 3u);
 }
 
+TEST(Monitors, FirstSpikesAreCountedFromTheRestartStep) {
+  Partition p({.dt_ms = kDt});
+  auto& source = p.add_population<SpikeListSource>("source", 4, script_parameters());
+  auto& first = p.monitor_first_spikes(source);
+  p.run_steps(4);  // steps 0..3: source 0 at 0, 1 at 3, 2 at 0 (and 3); 3 never
+  EXPECT_EQ(std::vector<Step>(first.first_spikes().begin(), first.first_spikes().end()),
+            (std::vector<Step>{0, 3, 0, FirstSpikeMonitor::kNoSpike}));
+  first.restart(p.now());  // from step 4: source 2 at 4, 0 and 1 at 9
+  p.run_steps(10);
+  EXPECT_EQ(std::vector<Step>(first.first_spikes().begin(), first.first_spikes().end()),
+            (std::vector<Step>{5, 5, 0, FirstSpikeMonitor::kNoSpike}));
+}
+
 TEST(Monitors, RasterHoldsEverySpikeInStepOrder) {
   Partition p({.dt_ms = kDt});
   auto& source = p.add_population<SpikeListSource>("source", 4, script_parameters());

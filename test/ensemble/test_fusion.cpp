@@ -126,6 +126,53 @@ TEST_F(TwoExperts, InverseActivityWeightsEachCount) {
   EXPECT_THROW(fuse(answers(), 0, 5, 0, FusionRule::InverseActivity, 0), ParameterError);
 }
 
+// First spikes of the same queries, in steps of a 100-step presentation (N: no spike).
+constexpr int N = kNoFirstSpike;
+class TwoExpertsWithFirstSpikes : public TwoExperts {
+ protected:
+  std::vector<ExpertAnswers> answers() const {
+    std::vector<ExpertAnswers> all = TwoExperts::answers();
+    all[0].first_spikes = &a_first_;
+    all[1].first_spikes = &b_first_;
+    for (ExpertAnswers& a : all) a.presentation_steps = 100;
+    return all;
+  }
+  FirstSpikeSteps a_first_ = counts_of({{30, 12, N, N}, {N, N, 40, 5}, {N, N, N, N}});
+  FirstSpikeSteps b_first_ = counts_of({{N, N, N}, {20, 50, N}, {N, N, N}});
+};
+
+TEST_F(TwoExpertsWithFirstSpikes, APlaceScoresTheStepsLeftAfterItsEarliestFirstSpike) {
+  const FusedScores fused = fuse(answers(), 0, 5, 0, FusionRule::FirstSpike);
+  // q0: place 0's neurons first fire at steps 30 and 12: (100 - 12) / 100, plus its per-expert-
+  // normalised count (all of A's) / 200.
+  expect_row(fused.scores, 0, {0.88 + 1.0 / 200, 0.0, 0.0, 0.0, 0.0});
+  // q1: the unassigned neuron fired first (step 5) but speaks for no place; place 2 at step 40,
+  // place 4 (B's neurons at 20 and 50) at step 20.
+  expect_row(fused.scores, 1, {0.0, 0.0, 0.60 + 1.0 / 200, 0.0, 0.80 + 1.0 / 200});
+  expect_row(fused.scores, 2, {0.0, 0.0, 0.0, 0.0, 0.0});
+  EXPECT_EQ(fused.silent, (std::vector<bool>{false, false, true}));
+}
+
+TEST_F(TwoExpertsWithFirstSpikes, HyperactiveNeuronsSayNothingAboutTheFirstSpike) {
+  // theta_h = 5 masks A's neuron 1, the one that fired at step 12: place 0 now scores step 30.
+  const FusedScores fused = fuse(answers(), 0, 5, 5, FusionRule::FirstSpike);
+  expect_row(fused.scores, 0, {0.70 + 1.0 / 200, 0.0, 0.0, 0.0, 0.0});
+}
+
+TEST(FirstSpikeFusion, CountsOrderPlacesWhoseFirstSpikesShareAStep) {
+  const ExpertModel c = expert_of(0, 0, 2, {0, 1});
+  const SpikeCounts counts = counts_of({{3, 1}});
+  const FirstSpikeSteps first = counts_of({{10, 10}});
+  const std::vector<std::uint32_t> activity{0, 0};
+  const ExpertAnswers answers[] = {{&c, &counts, activity, &first, 100}};
+  const FusedScores fused = fuse(answers, 0, 2, 0, FusionRule::FirstSpike);
+  expect_row(fused.scores, 0, {0.90 + 0.75 / 200, 0.90 + 0.25 / 200});
+}
+
+TEST_F(TwoExperts, FirstSpikeFusionNeedsTheFirstSpikes) {
+  EXPECT_THROW(fuse(answers(), 0, 5, 0, FusionRule::FirstSpike), ParameterError);
+}
+
 TEST_F(TwoExperts, MismatchedInputsAreRefused) {
   EXPECT_THROW(fuse({}, 0, 5, 0), ParameterError);
   SpikeCounts fewer = counts_of({{1, 0, 0}});
@@ -147,6 +194,7 @@ TEST(FusionRuleNames, AreTheConfigurationSpellings) {
   EXPECT_EQ(to_string(FusionRule::MeanCount), "mean-count");
   EXPECT_EQ(to_string(FusionRule::InverseActivity), "inverse-activity");
   EXPECT_EQ(to_string(FusionRule::PerExpertNormalised), "per-expert-normalised");
+  EXPECT_EQ(to_string(FusionRule::FirstSpike), "first-spike");
 }
 
 }  // namespace

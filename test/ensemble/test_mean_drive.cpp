@@ -43,13 +43,15 @@ TEST(MeanDrive, AnswersDoNotDependOnTheQueriesBefore) {
   const auto images = two_places();
   const ExpertModel model = trained(config, images);
   const std::vector<PlaceImage> second_alone{images[1]};
-  const SpikeCounts both = respond(config, model, images, Pass::Query);
-  const SpikeCounts alone = respond(config, model, second_alone, Pass::Query);
-  EXPECT_EQ(both.row(1), alone.row(0));
-  EXPECT_GT(both.sum(), 0);  // bright images make the expert fire
+  const Responses both = respond(config, model, images, Pass::Query);
+  const Responses alone = respond(config, model, second_alone, Pass::Query);
+  EXPECT_EQ(both.counts.row(1), alone.counts.row(0));
+  EXPECT_EQ(both.first_spikes.row(1), alone.first_spikes.row(0));
+  EXPECT_GT(both.counts.sum(), 0);  // bright images make the expert fire
   // Deterministic: the same images give the same counts, with no random input.
-  EXPECT_EQ(respond(config, model, images, Pass::Query), both);
-  EXPECT_EQ(respond(config, model, images, Pass::Record), both);
+  EXPECT_EQ(respond(config, model, images, Pass::Query).counts, both.counts);
+  EXPECT_EQ(respond(config, model, images, Pass::Record).counts, both.counts);
+  EXPECT_EQ(respond(config, model, images, Pass::Record).first_spikes, both.first_spikes);
 }
 
 TEST(MeanDrive, SimulatesNoInputSpikeAndCannotLearn) {

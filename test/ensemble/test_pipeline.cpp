@@ -236,6 +236,32 @@ TEST_F(Pipeline, TheMeanDriveQueryModeAnswersWithTheSameTrainedExperts) {
   EXPECT_NO_THROW(check_results_file(out / "results.json"));
 }
 
+TEST_F(Pipeline, FirstSpikeFusionKeepsTheQueriesFirstSpikesAndResumesFromThem) {
+  const fs::path out = copy_of_first("first-spike");
+  ProtocolConfig config = tiny_config();
+  config.fusion = FusionRule::FirstSpike;
+  const auto record_before = files_in(out / "counts");
+  VprPipeline first_spike(config, out);
+  first_spike.calibrate();
+  first_spike.evaluate();
+  // The copied query counts lack first spikes: the queries were answered again, the record pass
+  // was kept, and the same spikes came out.
+  const fs::path kept = out / "counts" / "query-first-spikes-0002.nsc";
+  ASSERT_TRUE(fs::exists(kept));
+  EXPECT_EQ(read(out / "counts" / "query-0002.nsc"), read(root_ / "first" / "counts" / "query-0002.nsc"));
+  EXPECT_EQ(files_in(out / "counts").at("record-0002.nsc"), record_before.at("record-0002.nsc"));
+  const json results = json::parse(read(out / "results.json"));
+  EXPECT_NE(results.at("results")[2].at("method").get<std::string>().find("first-spike fusion"), std::string::npos);
+  // A lost first-spike file is answered again alone, to the same file and the same numbers.
+  const std::string first_spikes = read(kept);
+  const json numbers = result_numbers(out);
+  fs::remove(kept);
+  VprPipeline(config, out).evaluate();
+  EXPECT_EQ(read(kept), first_spikes);
+  EXPECT_EQ(result_numbers(out), numbers);
+  EXPECT_NO_THROW(check_results_file(out / "results.json"));
+}
+
 TEST_F(Pipeline, TheCalibratedInputGainTrainsItsOwnExpertsAndAddsTheGainedSad) {
   const fs::path out = root_ / "input-gain";
   fs::remove_all(out);

@@ -184,6 +184,11 @@ TEST(ProtocolConfig, ReadsTheInputGainRule) {
   EXPECT_EQ(squared.expert.input_gain_power, 2.0);
 }
 
+TEST(ProtocolConfig, ReadsTheFirstSpikeFusionRule) {
+  const ProtocolConfig c = parse(edited(kFull, "fusion = \"inverse-activity\"", "fusion = \"first-spike\""));
+  EXPECT_EQ(c.fusion, FusionRule::FirstSpike);
+}
+
 TEST(ProtocolConfig, ThetaHTransfersUnchangedOrPerRecordedPlace) {
   ProtocolConfig c = parse(edited(kFull, "fusion = \"inverse-activity\"", "theta_h_transfer = \"per-recorded-place\""));
   EXPECT_EQ(c.theta_h_transfer, ProtocolConfig::ThetaHTransfer::PerRecordedPlace);
@@ -409,7 +414,7 @@ INSTANTIATE_TEST_SUITE_P(
         Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = []", "regularisation.theta_h_grid",
                 "is empty, expected at least one value"},
         Mistake{"fusion = \"inverse-activity\"", "fusion = \"max\"", "regularisation.fusion",
-                "is 'max', expected 'mean-count' (reference), 'inverse-activity' or 'per-expert-normalised'"},
+                "is 'max', expected 'mean-count' (reference), 'inverse-activity', 'per-expert-normalised' or 'first-spike'"},
         Mistake{"fusion = \"inverse-activity\"", "theta_h_transfer = \"scaled\"", "regularisation.theta_h_transfer",
                 "is 'scaled', expected 'unchanged' (reference) or 'per-recorded-place'"},
         Mistake{"sequence_lengths = [2, 5]", "sequence_lengths = [0]", "evaluation.sequence_lengths",

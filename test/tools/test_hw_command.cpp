@@ -234,5 +234,19 @@ TEST_F(HwCommand, TheMeanDriveQueryModeIsRefusedInOneLine) {
   EXPECT_FALSE(fs::exists(suite_ / "never" / "results_fixed.json"));
 }
 
+TEST_F(HwCommand, FirstSpikeFusionIsRefusedInOneLine) {
+  std::string text = config_text();
+  const std::string table = "[regularisation]\n";
+  text.replace(text.find(table), table.size(), table + "fusion = \"first-spike\"\n");
+  std::ofstream(suite_ / "first-spike.toml") << text;
+  const Finished f = run_program({"hw", "compare", "--config", (suite_ / "first-spike.toml").string(), "--out",
+                                  (suite_ / "never").string(), "--no-progress"},
+                                 suite_ / "logs-first-spike");
+  EXPECT_EQ(f.exit_code, 1);
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("regularisation.fusion is 'first-spike'"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(suite_ / "never" / "results_fixed.json"));
+}
+
 }  // namespace
 }  // namespace neuroshard::testing

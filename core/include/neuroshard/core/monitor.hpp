@@ -1,5 +1,6 @@
 #pragma once
 // Monitors observe a population after every step. They never change the simulation.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -35,6 +36,29 @@ class SpikeCountMonitor final : public Monitor {
  private:
   const PopulationBase& population_;
   std::vector<std::uint32_t> counts_;
+};
+
+// The step of each neuron's first spike since the last restart(from), counted from `from`
+// (time-to-first-spike: a stronger drive crosses threshold sooner), or kNoSpike.
+class FirstSpikeMonitor final : public Monitor {
+ public:
+  static constexpr Step kNoSpike = -1;
+  explicit FirstSpikeMonitor(const PopulationBase& population)
+      : population_(population), first_(population.size(), kNoSpike) {}
+  void record(const StepContext& ctx) override {
+    for (Index i : population_.spikes())
+      if (first_[i] == kNoSpike) first_[i] = ctx.step - from_;
+  }
+  void restart(Step from) {
+    from_ = from;
+    std::fill(first_.begin(), first_.end(), kNoSpike);
+  }
+  std::span<const Step> first_spikes() const { return first_; }
+
+ private:
+  const PopulationBase& population_;
+  Step from_ = 0;
+  std::vector<Step> first_;
 };
 
 struct SpikeEvent {

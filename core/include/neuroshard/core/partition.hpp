@@ -70,6 +70,7 @@ class Partition {
   }
 
   SpikeCountMonitor& monitor_spike_counts(const PopulationBase& population);
+  FirstSpikeMonitor& monitor_first_spikes(const PopulationBase& population);
   SpikeRasterMonitor& monitor_spikes(const PopulationBase& population);
   StateTraceMonitor& monitor_state(const PopulationBase& population, std::string_view variable,
                                    std::vector<Index> neurons);

@@ -39,6 +39,9 @@ ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::
 // independent and reproducible.
 enum class Pass : std::uint64_t { Train = 1, Record = 2, Query = 3 };
 
+// The steps of one presentation (stimulus and rest) in a pass: the range of a first-spike step.
+Step presentation_steps(const ExpertConfig& config, Pass pass);
+
 class ExpertNetwork {
  public:
   // A fresh network (initial membrane state) with the model's weights and theta. Training is
@@ -51,6 +54,9 @@ class ExpertNetwork {
   // the inputs for the stimulus time, then the rest time of silence. Returns the excitatory spike
   // counts of the whole presentation (stimulus and the rest after it).
   std::span<const std::uint32_t> present(const PlaceImage& image, bool learning);
+  // Of the last presentation: each excitatory neuron's first spike, in steps from its start, or
+  // FirstSpikeMonitor::kNoSpike if it did not fire.
+  std::span<const Step> first_spikes() const { return first_spikes_->first_spikes(); }
   void rest(double duration_ms, bool learning);
 
   // Current learned state.
@@ -78,6 +84,7 @@ class ExpertNetwork {
   models::LifCondAdaptive::State settled_exc_;              // mean-drive mode: where each presentation starts
   models::LifCond::State settled_inh_;
   SpikeCountMonitor* counts_;
+  FirstSpikeMonitor* first_spikes_;
   std::vector<float> rates_;
 };
 

@@ -22,6 +22,9 @@ struct ExpertAnswers {
   const ExpertModel* model;
   const SpikeCounts* queries;              // queries x neurons
   std::span<const std::uint32_t> activity;  // h_e from the record pass
+  // FusionRule::FirstSpike only: the queries' first-spike steps and the steps of a presentation.
+  const FirstSpikeSteps* first_spikes = nullptr;
+  std::size_t presentation_steps = 0;
 };
 
 struct FusedScores {
@@ -36,6 +39,11 @@ enum class FusionRule {
                         // that fire everywhere say little (a soft form of removing hyperactive neurons)
   PerExpertNormalised,  // each expert's scores for a query divided by their sum (the expert's total), so
                         // that no expert wins by being more excitable than the others
+  FirstSpike,           // time to first spike: a place scores (S - s) / S, s the earliest first-spike step
+                        // of its non-ignored neurons and S the steps of a presentation (0 when none fired),
+                        // plus its per-expert-normalised count / (2 S) to order equal steps. The neuron
+                        // with the strongest drive crosses threshold first, before lateral inhibition
+                        // acts: a comparison of drives across experts that counts under inhibition lack
 };
 
 std::string_view to_string(FusionRule rule);

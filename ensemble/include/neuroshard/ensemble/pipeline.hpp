@@ -85,7 +85,7 @@ class VprPipeline {
   std::uint64_t counts_hash(const Block& b, const char* pass) const;
   std::vector<ExpertModel> load_experts(bool calibration, bool own_only = true) const;
   // Runs (or loads, when already on disk) one pass for the chosen blocks.
-  std::vector<SpikeCounts> responses(bool calibration, Pass pass, const std::string& stage, bool own_only = true);
+  std::vector<Responses> responses(bool calibration, Pass pass, const std::string& stage, bool own_only = true);
   // Collective: the longest time of any rank, written by rank 0.
   void record_stage_time(const std::string& stage, double seconds);
 
