@@ -38,7 +38,8 @@ std::string ExpertConfig::describe_training() const {
          // Only a gain rule is spelled out, so that hashes of configurations without one are those
          // written before the variant existed.
          (input_gain_rule == InputGain::None ? std::string() : fmt::format(" input_gain={}", to_string(input_gain_rule))) +
-         (input_gain_power == 1.0 ? std::string() : fmt::format(" input_gain_power={}", input_gain_power));
+         (input_gain_power == 1.0 ? std::string() : fmt::format(" input_gain_power={}", input_gain_power)) +
+         (input_gain_max == 0.0 ? std::string() : fmt::format(" input_gain_max={}", input_gain_max));
 }
 
 std::vector<float> input_rates(const PlaceImage& image, const ExpertConfig& config) {

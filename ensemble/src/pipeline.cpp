@@ -261,7 +261,7 @@ void VprPipeline::load_data() {
     for (const auto& r : data->references) references.emplace_back(r.data() + cal.first, cal.size());
     config_.expert.input_gain =
         season_stable_gain(references, std::span<const PlaceImage>(data->queries.data() + cal.first, cal.size()),
-                           config_.expert.input_gain_power);
+                           config_.expert.input_gain_power, config_.expert.input_gain_max);
     const auto [low, high] = std::minmax_element(config_.expert.input_gain.begin(), config_.expert.input_gain.end());
     if (comm_.is_root())
       spdlog::info("input gain from calibration places {}..{}: {:.2f} to {:.2f}", cal.first, cal.last - 1, *low, *high);

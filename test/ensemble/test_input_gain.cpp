@@ -49,6 +49,23 @@ TEST(InputGain, APowerSharpensTheGain) {
   EXPECT_FLOAT_EQ(season_stable_gain(traverses, queries, 1.0)[0], float(0.5 / ((0.5 + 783.0 / 4.0) / 784.0)));
 }
 
+TEST(InputGain, AMaximumBoundsAPixelThatNeverChanged) {
+  // Pixel 0 does not change (difference taken as 1), the others change by 16: unbounded gains
+  // 1 / m and (1/16) / m with m = (1 + 783 / 16) / 784, about 15.7 and 0.981. Bounded by 3: 3 and
+  // 0.981, then divided by their new mean (3 + 783 x 0.981) / 784.
+  PlaceImage r = filled(10), q = filled(26);
+  q[0] = 10;
+  const std::vector<PlaceImage> references{r}, queries{q};
+  const std::vector<std::span<const PlaceImage>> traverses{references};
+  const double m = (1.0 + 783.0 / 16.0) / 784.0, other = (1.0 / 16.0) / m;
+  EXPECT_FLOAT_EQ(season_stable_gain(traverses, queries)[0], float(1.0 / m));
+  const std::vector<float> bounded = season_stable_gain(traverses, queries, 1.0, 3.0);
+  const double mean = (3.0 + 783.0 * other) / 784.0;
+  EXPECT_FLOAT_EQ(bounded[0], float(3.0 / mean));
+  EXPECT_FLOAT_EQ(bounded[1], float(other / mean));
+  EXPECT_THROW(season_stable_gain(traverses, queries, 1.0, 0.5), ParameterError);
+}
+
 TEST(InputGain, SeveralReferenceTraversesAverage) {
   // Pixel 0 differs by 2 in one reference and 6 in the other: mean 4, like every other pixel.
   PlaceImage a = filled(10), b = filled(10), q = filled(14);

@@ -182,6 +182,11 @@ TEST(ProtocolConfig, ReadsTheInputGainRule) {
   const ProtocolConfig squared =
       parse(edited(kFull, "theta_at_test = \"mean\"", "input_gain = \"calibrated\"\ninput_gain_power = 2"));
   EXPECT_EQ(squared.expert.input_gain_power, 2.0);
+  EXPECT_EQ(squared.expert.input_gain_max, 0.0);  // unbounded unless given
+  const ProtocolConfig bounded =
+      parse(edited(kFull, "theta_at_test = \"mean\"", "input_gain = \"calibrated\"\ninput_gain_max = 3"));
+  EXPECT_EQ(bounded.expert.input_gain_max, 3.0);
+  EXPECT_NE(bounded.expert.training_hash(), squared.expert.training_hash());
 }
 
 TEST(ProtocolConfig, ReadsTheFirstSpikeFusionRule) {
@@ -404,6 +409,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "is only used with input_gain = \"calibrated\""},
         Mistake{"theta_at_test = \"mean\"", "input_gain = \"calibrated\"\ninput_gain_power = 0",
                 "variants.input_gain_power", "expected a value in (0, 4]"},
+        Mistake{"theta_at_test = \"mean\"", "input_gain_max = 3", "variants.input_gain_max",
+                "is only used with input_gain = \"calibrated\""},
+        Mistake{"theta_at_test = \"mean\"", "input_gain = \"calibrated\"\ninput_gain_max = 0.5",
+                "variants.input_gain_max", "expected a value in [1, "},
         Mistake{"theta_at_test = \"mean\"", "query_mode = \"fast\"", "variants.query_mode",
                 "is 'fast', expected 'exact' or 'mean-drive'"},
         Mistake{"theta_at_test = \"mean\"", "query_dt_ms = 0", "variants.query_dt_ms", "expected a value in (0, 10]"},

@@ -66,6 +66,7 @@ struct ExpertConfig {
   // (InputGain::Calibrated: from the calibration block, input_gain.hpp).
   InputGain input_gain_rule = InputGain::None;
   double input_gain_power = 1.0;  // InputGain::Calibrated: gain_i proportional to (1 / d_i)^power
+  double input_gain_max = 0.0;    // InputGain::Calibrated: gains bounded to [1 / max, max]; 0: unbounded
   std::vector<float> input_gain;  // empty with InputGain::None
   int epochs = 60;
   int assignment_epochs = 5;

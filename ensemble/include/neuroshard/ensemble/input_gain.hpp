@@ -15,8 +15,11 @@ namespace neuroshard::ensemble {
 // `references` holds one or more traverses' images of the calibration places, each the same
 // length as `queries` (place i of each is the same place). Throws ParameterError when there are
 // no places or the lengths differ.
-// With `power`, gain_i is (1 / d_i)^power over the mean of those.
+// With `power`, gain_i is (1 / d_i)^power over the mean of those. A `max_gain` m >= 1 clamps each
+// gain to [1 / m, m] before the mean is made 1 again (so the bounds hold to within that rescaling);
+// 0 leaves the gains unbounded.
 std::vector<float> season_stable_gain(std::span<const std::span<const PlaceImage>> references,
-                                      std::span<const PlaceImage> queries, double power = 1.0);
+                                      std::span<const PlaceImage> queries, double power = 1.0,
+                                      double max_gain = 0.0);
 
 }  // namespace neuroshard::ensemble
