@@ -90,5 +90,31 @@ TEST(MeanDrive, TrainingStaysExactAndTrainedExpertsServeBothModes) {
   EXPECT_EQ(exact.describe().find("query"), std::string::npos);
 }
 
+// What first-spike fusion relies on: under the mean drive, with one threshold for every neuron,
+// the neuron with the strongest drive fires first, and a stronger input brings its first spike
+// forward.
+TEST(MeanDrive, TheMostStronglyDrivenNeuronFiresFirst) {
+  const ExpertConfig config = small_config(QueryMode::MeanDrive);
+  ExpertModel model = initial_expert(config, 5, 0, 0, 2);
+  for (Eigen::Index j = 0; j < model.weights.cols(); ++j)  // input weights sum to 47 .. 102
+    model.weights.col(j).setConstant(0.06f + 0.01f * static_cast<float>(j));
+  PlaceImage grey, bright;
+  grey.fill(128);
+  bright.fill(255);
+  auto first_spikes = [&](const PlaceImage& image) {
+    ExpertNetwork network(config, model, Pass::Query);
+    network.present(image, false);
+    const auto first = network.first_spikes();
+    return std::vector<Step>(first.begin(), first.end());
+  };
+  const std::vector<Step> at_grey = first_spikes(grey), at_bright = first_spikes(bright);
+  const Step strongest = at_grey.back();
+  ASSERT_NE(strongest, FirstSpikeMonitor::kNoSpike);
+  for (std::size_t j = 0; j + 1 < at_grey.size(); ++j)
+    if (at_grey[j] != FirstSpikeMonitor::kNoSpike) EXPECT_GT(at_grey[j], strongest) << "neuron " << j;
+  ASSERT_NE(at_bright.back(), FirstSpikeMonitor::kNoSpike);
+  EXPECT_LT(at_bright.back(), strongest);
+}
+
 }  // namespace
 }  // namespace neuroshard::ensemble
