@@ -7,16 +7,22 @@ namespace neuroshard::ensemble {
 
 namespace {
 
+// A neuron that speaks for no place: unassigned, or hyperactive at this theta_h.
+bool ignored(const ExpertAnswers& expert, std::size_t neuron, std::uint32_t theta_h) {
+  return expert.model->assignment[neuron] == kUnassigned || (theta_h > 0 && expert.activity[neuron] >= theta_h);
+}
+
 // FusionRule::FirstSpike for one query of one expert: `places` holds the per-expert-normalised
-// counts, which only order places whose earliest first spikes share a step.
+// counts, which only order places whose earliest first spikes share a step. `earliest` is scratch
+// space, one entry per place.
 template <class Segment>
-void to_first_spike_scores(const ExpertAnswers& expert, Eigen::Index query, std::uint32_t theta_h, Segment places) {
+void to_first_spike_scores(const ExpertAnswers& expert, Eigen::Index query, std::uint32_t theta_h, Segment places,
+                           std::vector<std::uint16_t>& earliest) {
   const ExpertModel& model = *expert.model;
-  std::vector<std::uint16_t> earliest(model.places, kNoFirstSpike);
+  earliest.assign(model.places, kNoFirstSpike);
   for (std::size_t e = 0; e < model.assignment.size(); ++e) {
-    const std::int32_t place = model.assignment[e];
-    if (place == kUnassigned || (theta_h > 0 && expert.activity[e] >= theta_h)) continue;
-    auto& first = earliest[static_cast<std::size_t>(place)];
+    if (ignored(expert, e, theta_h)) continue;
+    auto& first = earliest[static_cast<std::size_t>(model.assignment[e])];
     first = std::min(first, (*expert.first_spikes)(query, static_cast<Eigen::Index>(e)));
   }
   const double steps = static_cast<double>(expert.presentation_steps);
@@ -40,8 +46,9 @@ std::string_view to_string(FusionRule rule) {
     case FusionRule::MeanCount: return "mean-count";
     case FusionRule::InverseActivity: return "inverse-activity";
     case FusionRule::PerExpertNormalised: return "per-expert-normalised";
-    default: return "first-spike";
+    case FusionRule::FirstSpike: return "first-spike";
   }
+  return "?";
 }
 
 FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place, std::size_t places,
@@ -75,22 +82,24 @@ FusedScores fuse(std::span<const ExpertAnswers> experts, std::size_t first_place
       for (std::size_t e = 0; e < weight.size(); ++e)
         weight[e] = std::log(static_cast<double>(recorded_places + 1) / static_cast<double>(expert.activity[e] + 1));
     const Eigen::Index offset = static_cast<Eigen::Index>(model.first_place - first_place);
+    std::vector<std::uint16_t> earliest;  // FirstSpike scratch, reused for every query
     for (Eigen::Index q = 0; q < queries; ++q) {
       double total = 0.0;
       for (std::size_t e = 0; e < model.assignment.size(); ++e) {
         const std::uint16_t count = counts(q, static_cast<Eigen::Index>(e));
         if (count == 0) continue;
         fused.silent[static_cast<std::size_t>(q)] = false;
-        const std::int32_t place = model.assignment[e];
-        if (place == kUnassigned || (theta_h > 0 && expert.activity[e] >= theta_h)) continue;
-        const double score = weight[e] * count / assigned[static_cast<std::size_t>(place)];
-        fused.scores(q, offset + place) += score;
+        if (ignored(expert, e, theta_h)) continue;
+        const auto place = static_cast<std::size_t>(model.assignment[e]);
+        const double score = weight[e] * count / assigned[place];
+        fused.scores(q, offset + static_cast<Eigen::Index>(place)) += score;
         total += score;
       }
       if ((rule == FusionRule::PerExpertNormalised || rule == FusionRule::FirstSpike) && total > 0.0)
         fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)) /= total;
       if (rule == FusionRule::FirstSpike)
-        to_first_spike_scores(expert, q, theta_h, fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)));
+        to_first_spike_scores(expert, q, theta_h,
+                              fused.scores.row(q).segment(offset, static_cast<Eigen::Index>(model.places)), earliest);
     }
   }
   return fused;

@@ -233,9 +233,11 @@ void read_variants(Table t, ExpertConfig& e) {
   if (t.has("input_gain_power") && e.input_gain_rule != InputGain::Calibrated)
     t.fail_field("input_gain_power", "is only used with input_gain = \"calibrated\"");
   e.input_gain_power = t.number("input_gain_power", e.input_gain_power, 0.0, 4.0, true);
-  if (t.has("input_gain_max") && e.input_gain_rule != InputGain::Calibrated)
-    t.fail_field("input_gain_max", "is only used with input_gain = \"calibrated\"");
-  if (t.has("input_gain_max")) e.input_gain_max = t.number("input_gain_max", 1.0, 1.0, 1e6);
+  if (t.has("input_gain_max")) {  // no default value: unbounded unless given
+    if (e.input_gain_rule != InputGain::Calibrated)
+      t.fail_field("input_gain_max", "is only used with input_gain = \"calibrated\"");
+    e.input_gain_max = t.number("input_gain_max", 1.0, 1.0, 1e6);
+  }
   e.query.mode = t.choice<QueryMode>("query_mode", {{"exact", QueryMode::Exact}, {"mean-drive", QueryMode::MeanDrive}});
   e.query.dt_ms = t.number("query_dt_ms", e.query.dt_ms, 0.0, 10.0, true);
   e.query.stimulus_ms = t.number("query_stimulus_ms", e.query.stimulus_ms, 0.0, 1e6, true);
