@@ -1,6 +1,3 @@
-# One test program per test_*.cpp file.
+# The tests of this folder, one program.
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(source ${TESTS})
-  get_filename_component(name ${source} NAME_WE)
-  neuroshard_test(core_${name} SOURCES ${source} LIBS neuroshard::models)
-endforeach()
+neuroshard_test(core_tests SOURCES ${TESTS} LIBS neuroshard::models)

@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "../support/input_probe.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -17,7 +18,7 @@ using namespace neuroshard::models;
 using ::testing::HasSubstr;
 using test_support::InputProbe;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 struct Emission {
   Step step;

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "../support/input_probe.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -12,7 +13,7 @@ using namespace neuroshard;
 using namespace neuroshard::models;
 using test_support::InputProbe;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 // Source firing script: (step, source) in the order the source emits them within a step.
 const std::vector<SpikeEvent> kScript{{0, 2}, {0, 0}, {3, 1}, {3, 2}, {4, 2}, {9, 0}, {9, 1}, {9, 2}};

@@ -1,10 +1,5 @@
-# One test program per test_*.cpp file.
+# The tests of this folder, one program.
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(source ${TESTS})
-  get_filename_component(name ${source} NAME_WE)
-  neuroshard_test(ensemble_${name} SOURCES ${source} LIBS neuroshard::ensemble)
-endforeach()
+neuroshard_test(ensemble_tests SOURCES ${TESTS} LIBS neuroshard::ensemble)
 # The report test decodes the pictures it wrote.
-if(TARGET ensemble_test_report)
-  target_link_libraries(ensemble_test_report PRIVATE opencv_imgcodecs)
-endif()
+target_link_libraries(ensemble_tests PRIVATE opencv_imgcodecs)

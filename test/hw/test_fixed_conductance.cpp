@@ -27,14 +27,14 @@ using Spike = models::SpikeListSource::Spike;
 namespace {
 
 // One source and one conductance compartment at dt = 1 ms; records v, g_e, g_i after every step.
-struct OneNeuron {
+struct OneConductanceNeuron {
   Partition partition{{.dt_ms = 1.0}};
   Population<models::SpikeListSource>* source;
   Population<FixedConductanceCompartment>* neuron;
   StateTraceMonitor *v, *ge, *gi;
   SpikeRasterMonitor* spikes;
 
-  OneNeuron(std::vector<Spike> input, const FixedConductanceCompartment::Parameters& p) {
+  OneConductanceNeuron(std::vector<Spike> input, const FixedConductanceCompartment::Parameters& p) {
     source = &partition.add_population<models::SpikeListSource>("input", 1, {std::move(input)});
     neuron = &partition.add_population<FixedConductanceCompartment>("cx", 1, p);
     v = &partition.monitor_state(*neuron, "v", {0});
@@ -73,18 +73,18 @@ TEST(FixedConductance, LeakTruncatesTowardZero) {
   // v = 1000 -> v + tz(-v / 16): 1000 - 62 (not 63: -62.5 truncates toward zero) = 938, 880, 825, 774.
   auto p = simple();
   p.v_init = 1000;
-  OneNeuron n({}, p);
+  OneConductanceNeuron n({}, p);
   n.partition.run_steps(4);
-  EXPECT_EQ(OneNeuron::trace(*n.v), (std::vector<std::int64_t>{938, 880, 825, 774}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.v), (std::vector<std::int64_t>{938, 880, 825, 774}));
 }
 
 TEST(FixedConductance, SubstepsRunTheEulerStepSeveralTimes) {
   auto p = simple();
   p.v_init = 1000;
   p.substeps = 2;
-  OneNeuron n({}, p);
+  OneConductanceNeuron n({}, p);
   n.partition.run_steps(2);
-  EXPECT_EQ(OneNeuron::trace(*n.v), (std::vector<std::int64_t>{880, 774}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.v), (std::vector<std::int64_t>{880, 774}));
 }
 
 TEST(FixedConductance, ExcitatoryConductanceDrivesTowardItsReversal) {
@@ -94,11 +94,11 @@ TEST(FixedConductance, ExcitatoryConductanceDrivesTowardItsReversal) {
   // J = -625 + tz(2048 * 9375 / 4096) = -625 + 4687 = 4062, v = 625 + 253 = 878; ...
   auto p = simple();
   p.dge = 2048;
-  OneNeuron n({{0.0, 0}}, p);
+  OneConductanceNeuron n({{0.0, 0}}, p);
   n.partition.connect(*n.source, *n.neuron, "ge", hw::FixedOneToOne{64, 0, 0});
   n.partition.run_steps(5);
-  EXPECT_EQ(OneNeuron::trace(*n.v), (std::vector<std::int64_t>{0, 625, 878, 965, 975}));
-  EXPECT_EQ(OneNeuron::trace(*n.ge), (std::vector<std::int64_t>{0, 2048, 1024, 512, 256}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.v), (std::vector<std::int64_t>{0, 625, 878, 965, 975}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.ge), (std::vector<std::int64_t>{0, 2048, 1024, 512, 256}));
 }
 
 TEST(FixedConductance, InhibitoryDriveTruncatesTowardZero) {
@@ -106,30 +106,30 @@ TEST(FixedConductance, InhibitoryDriveTruncatesTowardZero) {
   // = -7031.25 -> -7031, J = 625 - 7031 = -6406, dv = -400.375 -> -400 (floor would give -401).
   auto p = simple();
   p.dgi = 1024;
-  OneNeuron n({{0.0, 0}}, p);
+  OneConductanceNeuron n({{0.0, 0}}, p);
   n.partition.connect(*n.source, *n.neuron, "gi", hw::FixedOneToOne{64, 0, 0});
   n.partition.run_steps(5);
-  EXPECT_EQ(OneNeuron::trace(*n.v), (std::vector<std::int64_t>{0, -625, -1025, -1276, -1426}));
-  EXPECT_EQ(OneNeuron::trace(*n.gi), (std::vector<std::int64_t>{0, 3072, 2304, 1728, 1296}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.v), (std::vector<std::int64_t>{0, -625, -1025, -1276, -1426}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.gi), (std::vector<std::int64_t>{0, 3072, 2304, 1728, 1296}));
 }
 
 TEST(FixedConductance, ConductanceSaturatesAt24Bits) {
   // 255 << (6 + 7) = 2,088,960 per synapse, three per spike: 6,266,880 at step 1, then
   // 6,266,880 more at step 2 (no decay): 12,533,760 saturates at 2^23 - 1.
   auto p = simple();
-  OneNeuron n({{0.0, 0}, {1.0, 0}}, p);
+  OneConductanceNeuron n({{0.0, 0}, {1.0, 0}}, p);
   for (int k = 0; k < 3; ++k) n.partition.connect(*n.source, *n.neuron, "ge", hw::FixedOneToOne{255, 7, 0});
   n.partition.run_steps(3);
-  EXPECT_EQ(OneNeuron::trace(*n.ge), (std::vector<std::int64_t>{0, 6266880, hw::fixed::kStateMax}));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.ge), (std::vector<std::int64_t>{0, 6266880, hw::fixed::kStateMax}));
 }
 
 TEST(FixedConductance, DendriticSumWrapsAtTheAccumulatorWidth) {
   // Five synapses of 2,088,960 in one step: 10,444,800 wraps in 24 bits to 10,444,800 - 2^24.
   auto p = simple();
-  OneNeuron n({{0.0, 0}}, p);
+  OneConductanceNeuron n({{0.0, 0}}, p);
   for (int k = 0; k < 5; ++k) n.partition.connect(*n.source, *n.neuron, "ge", hw::FixedOneToOne{255, 7, 0});
   n.partition.run_steps(2);
-  EXPECT_EQ(OneNeuron::trace(*n.ge)[1], 10444800 - (1 << 24));
+  EXPECT_EQ(OneConductanceNeuron::trace(*n.ge)[1], 10444800 - (1 << 24));
 }
 
 TEST(FixedConductance, ThresholdResetRefractoryAndHoldOff) {
@@ -142,9 +142,9 @@ TEST(FixedConductance, ThresholdResetRefractoryAndHoldOff) {
   p.v_reset = -500;
   p.refractory_steps = 3;
   p.holdoff_steps = 6;
-  OneNeuron n({}, p);
+  OneConductanceNeuron n({}, p);
   n.partition.run_steps(20);
-  const auto v = OneNeuron::trace(*n.v);
+  const auto v = OneConductanceNeuron::trace(*n.v);
   // 1250, 2421, 3519, ... crosses 3000 at step 2 but the hold-off lets it fire only at step 6.
   EXPECT_EQ(std::vector<std::int64_t>(v.begin(), v.begin() + 3), (std::vector<std::int64_t>{1250, 2421, 3519}));
   const auto spikes = n.spike_steps();
@@ -157,7 +157,7 @@ TEST(FixedConductance, ThresholdResetRefractoryAndHoldOff) {
 }
 
 TEST(FixedConductance, IntegerSynapsesNeedAConductancePort) {
-  OneNeuron n({}, simple());
+  OneConductanceNeuron n({}, simple());
   try {
     n.partition.connect(*n.source, *n.neuron, "a_in", hw::FixedOneToOne{1, 0, 0});
     FAIL() << "expected an error";
@@ -172,7 +172,7 @@ TEST(FixedConductance, BadParametersNameTheField) {
   EXPECT_THROW(
       {
         try {
-          OneNeuron n({}, p);
+          OneConductanceNeuron n({}, p);
         } catch (const ParameterError& e) {
           EXPECT_NE(std::string(e.what()).find("substeps must be in 1 .. 64, got 0"), std::string::npos) << e.what();
           throw;

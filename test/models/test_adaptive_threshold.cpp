@@ -8,6 +8,7 @@
 #include <set>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -15,7 +16,7 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 struct Neuron {
   Partition partition{{.dt_ms = kDt}};

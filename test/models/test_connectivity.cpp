@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "../support/input_probe.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -14,7 +15,7 @@ using namespace neuroshard;
 using namespace neuroshard::models;
 using test_support::InputProbe;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 struct Fired {
   Step step;

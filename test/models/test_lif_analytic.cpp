@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -19,7 +20,7 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 constexpr double kFloatEps = std::numeric_limits<float>::epsilon();  // 2^-23: one ulp at 1
 
 double ulp_of(double magnitude) { return std::nextafter(float(magnitude), INFINITY) - float(magnitude); }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "izhikevich.hpp"
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/models/connectivity.hpp"
@@ -19,7 +20,7 @@
 namespace neuroshard::test_models {
 namespace {
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 // The textbook equations in double, in the engine's order within a step: integrate, threshold,
 // add arriving input (felt from the next step on), reset. `pulses` maps a step to the current

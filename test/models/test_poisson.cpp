@@ -8,6 +8,7 @@
 #include <map>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -15,7 +16,7 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 constexpr double kSigmas = 5.0;
 
 double step_probability(double rate_hz) { return rate_hz * kDt * 1e-3; }

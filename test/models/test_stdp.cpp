@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -20,7 +21,7 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 
-constexpr double kDt = 0.1;
+using neuroshard::test_support::kDt;
 
 // A neuron that fires at listed steps and accumulates whatever arrives into its "ge" port (no
 // decay), so that the delivered weights can be read back. Every neuron of the population fires at

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 // Three test experts of 80 neurons, 5 epochs each: long enough (most of a second per expert)
 // to be caught in the middle of training.
-std::string config_text() { return CorridorConfig{.protocol = "resume", .seed = 9}.text(); }
+std::string resume_config_text() { return CorridorConfig{.protocol = "resume", .seed = 9}.text(); }
 
 constexpr int kExperts = 3;
 
@@ -51,7 +51,7 @@ class Resume : public ::testing::Test {
     suite_ = fs::temp_directory_path() / ("neuroshard-resume-" + std::to_string(::getpid()));
     fs::remove_all(suite_);
     fs::create_directories(suite_);
-    std::ofstream(suite_ / "resume.toml") << config_text();
+    std::ofstream(suite_ / "resume.toml") << resume_config_text();
     const Finished whole = run_program(arguments(suite_ / "uninterrupted"), suite_ / "logs-uninterrupted");
     ASSERT_EQ(whole.exit_code, 0) << whole.err;
   }

@@ -1,0 +1,5 @@
+#pragma once
+// The time step most tests run at: the engine's default.
+namespace neuroshard::test_support {
+inline constexpr double kDt = 0.1;  // ms
+}  // namespace neuroshard::test_support
