@@ -4,7 +4,8 @@ if(NOT TARGET neuroshard)
 endif()
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.cpp)
-neuroshard_test(tools_tests SOURCES ${TESTS} LIBS neuroshard::ensemble)
+# HwCommand's set-up is one `hw compare` run: one process for the whole suite.
+neuroshard_test(tools_tests SOURCES ${TESTS} LIBS neuroshard::ensemble WHOLE_SUITES HwCommand)
 target_compile_definitions(tools_tests PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>")
 add_dependencies(tools_tests neuroshard)
 # Runs of several processes started by the MPI launcher (ctest label "mpi"): one reference run
