@@ -9,9 +9,10 @@
 namespace {
 
 // Presents `images` in turn, one per iteration (a single image: the same one every time).
-void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images) {
+void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images,
+             bool per_source_delays = false) {
   using namespace neuroshard;
-  bench::ReferenceExpert expert;
+  bench::ReferenceExpert expert(1, {}, per_source_delays);
   for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
   std::uint64_t spikes = 0;
@@ -39,9 +40,19 @@ void BM_TestPresentation(benchmark::State& state) { present(state, false, {neuro
 // per presentation than one image shown again and again, whose winners keep winning).
 void BM_TrainBlock(benchmark::State& state) { present(state, true, neuroshard::bench::block_rates()); }
 
+// The named per-source-delay variant: one delay per input, each spike delivered as a whole row.
+void BM_TrainBlockPerSourceDelays(benchmark::State& state) {
+  present(state, true, neuroshard::bench::block_rates(), true);
+}
+void BM_TestPresentationPerSourceDelays(benchmark::State& state) {
+  present(state, false, {neuroshard::bench::nordland_rates()}, true);
+}
+
 BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TrainBlock)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TrainBlockPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TestPresentationPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 

@@ -37,22 +37,28 @@ struct ReferenceExpert {
   MatrixProjection<models::TraceStdp>& plastic;
   SpikeCountMonitor& counts;
 
-  explicit ReferenceExpert(std::uint64_t seed = 1, const models::TraceStdp::Parameters& stdp = {})
+  // Input delays: the reference draws one per synapse; per_source_delays draws one per input
+  // (every synapse of an input shares it), which the engine delivers as whole rows.
+  explicit ReferenceExpert(std::uint64_t seed = 1, const models::TraceStdp::Parameters& stdp = {},
+                           bool per_source_delays = false)
       : partition({.dt_ms = 0.1, .seed = seed}),
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),
-        plastic(partition.connect(input, exc, "ge", dense_input(seed), models::TraceStdp{stdp})),
+        plastic(partition.connect(input, exc, "ge", dense_input(seed, per_source_delays), models::TraceStdp{stdp})),
         counts(partition.monitor_spike_counts(exc)) {
     partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
     partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
   }
 
-  static models::Dense dense_input(std::uint64_t seed) {
+  static models::Dense dense_input(std::uint64_t seed, bool per_source_delays) {
     RandomStream rng(seed, {7});
     Eigen::MatrixXf w(784, 400), d(784, 400);
     for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = float(0.3 * (rng.uniform() + 0.01));
-    for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = float(10.0 * rng.uniform());
+    if (per_source_delays)
+      for (Eigen::Index i = 0; i < d.rows(); ++i) d.row(i).setConstant(float(10.0 * rng.uniform()));
+    else
+      for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = float(10.0 * rng.uniform());
     return {w, d};
   }
 

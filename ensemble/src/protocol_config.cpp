@@ -238,6 +238,8 @@ void read_variants(Table t, ExpertConfig& e) {
       t.fail_field("input_gain_max", "is only used with input_gain = \"calibrated\"");
     e.input_gain_max = t.number("input_gain_max", 1.0, 1.0, 1e6);
   }
+  e.input_delays = t.choice<InputDelays>(
+      "input_delays", {{"per-synapse", InputDelays::PerSynapse, "reference"}, {"per-source", InputDelays::PerSource}});
   e.query.mode = t.choice<QueryMode>("query_mode", {{"exact", QueryMode::Exact}, {"mean-drive", QueryMode::MeanDrive}});
   e.query.dt_ms = t.number("query_dt_ms", e.query.dt_ms, 0.0, 10.0, true);
   e.query.stimulus_ms = t.number("query_stimulus_ms", e.query.stimulus_ms, 0.0, 1e6, true);

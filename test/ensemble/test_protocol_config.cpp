@@ -189,6 +189,14 @@ TEST(ProtocolConfig, ReadsTheInputGainRule) {
   EXPECT_NE(bounded.expert.training_hash(), squared.expert.training_hash());
 }
 
+TEST(ProtocolConfig, ReadsTheInputDelays) {
+  const ProtocolConfig c = parse(edited(kFull, "theta_at_test = \"mean\"", "input_delays = \"per-source\""));
+  EXPECT_EQ(c.expert.input_delays, InputDelays::PerSource);
+  EXPECT_EQ(parse(kFull).expert.input_delays, InputDelays::PerSynapse);
+  // A different network: trained experts of one never load for the other.
+  EXPECT_NE(c.expert.training_hash(), parse(kFull).expert.training_hash());
+}
+
 TEST(ProtocolConfig, ReadsTheFirstSpikeFusionRule) {
   const ProtocolConfig c = parse(edited(kFull, "fusion = \"inverse-activity\"", "fusion = \"first-spike\""));
   EXPECT_EQ(c.fusion, FusionRule::FirstSpike);
@@ -413,6 +421,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "is only used with input_gain = \"calibrated\""},
         Mistake{"theta_at_test = \"mean\"", "input_gain = \"calibrated\"\ninput_gain_max = 0.5",
                 "variants.input_gain_max", "expected a value in [1, "},
+        Mistake{"theta_at_test = \"mean\"", "input_delays = \"none\"", "variants.input_delays",
+                "is 'none', expected 'per-synapse' (reference) or 'per-source'"},
         Mistake{"theta_at_test = \"mean\"", "query_mode = \"fast\"", "variants.query_mode",
                 "is 'fast', expected 'exact' or 'mean-drive'"},
         Mistake{"theta_at_test = \"mean\"", "query_dt_ms = 0", "variants.query_dt_ms", "expected a value in (0, 10]"},

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "neuroshard/core/error.hpp"
+#include "neuroshard/ensemble/expert.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -79,6 +80,28 @@ TEST(TrainExpert, ReproducibleLearnsAndAssignsWithinItsPlaces) {
     }
   }
   EXPECT_GT(assigned, 0u);
+}
+
+TEST(InitialExpert, DrawsOneDelayPerSynapseOrPerInput) {
+  ExpertConfig config = small_config();
+  const ExpertModel per_synapse = initial_expert(config, 11, 2, 40, 2);
+  config.input_delays = InputDelays::PerSource;
+  const ExpertModel per_source = initial_expert(config, 11, 2, 40, 2);
+  EXPECT_EQ(per_source.weights, per_synapse.weights);  // only the delays differ
+  EXPECT_NE(per_source.config_hash, per_synapse.config_hash);
+  std::size_t distinct_rows = 0;
+  for (Eigen::Index i = 0; i < per_source.delays_ms.rows(); ++i) {
+    EXPECT_EQ(per_source.delays_ms.row(i).minCoeff(), per_source.delays_ms.row(i).maxCoeff()) << "input " << i;
+    EXPECT_GE(per_source.delays_ms(i, 0), 0.f);
+    EXPECT_LT(per_source.delays_ms(i, 0), config.max_delay_ms);
+    if (i > 0 && per_source.delays_ms(i, 0) != per_source.delays_ms(i - 1, 0)) ++distinct_rows;
+    EXPECT_LT(per_synapse.delays_ms.row(i).minCoeff(), per_synapse.delays_ms.row(i).maxCoeff()) << "input " << i;
+  }
+  EXPECT_GT(distinct_rows, std::size_t(per_source.delays_ms.rows() / 2));
+  // The network delivers the per-input delays as whole rows, the reference's synapse by synapse.
+  EXPECT_TRUE(ExpertNetwork(config, per_source, Pass::Train).delivers_whole_rows());
+  config.input_delays = InputDelays::PerSynapse;
+  EXPECT_FALSE(ExpertNetwork(config, per_synapse, Pass::Train).delivers_whole_rows());
 }
 
 TEST(TrainExpert, RefusesInconsistentInputs) {

@@ -144,14 +144,12 @@ TEST(Connectivity, PlasticProjectionCountsEventsWithAndWithoutLearning) {
 // A plastic projection delivers the same inputs and counts the same events on arrival whether
 // learning is on, off, or switched while spikes are in flight (the rule's rates are 0 here so
 // that the weights stay put and every pattern must give the static answer).
-TEST(Connectivity, PlasticProjectionIsConsistentAcrossLearningSwitches) {
-  Eigen::MatrixXf weights(3, 4), delays_ms(3, 4);
+// Delays per synapse (delivered synapse by synapse) or per source (delivered as whole rows).
+void expect_consistent_across_learning_switches(const Eigen::MatrixXf& delays_ms, bool whole_rows) {
+  Eigen::MatrixXf weights(3, 4);
   weights << 1, 2, 4, 8,  //
              16, 32, 64, 128,  //
              256, 512, 1024, 2048;
-  delays_ms << 0.0f, 0.3f, 1.0f, 2.0f,  //
-               0.1f, 0.1f, 0.0f, 1.5f,  //
-               2.0f, 0.0f, 0.7f, 0.2f;
   const std::vector<Fired> script{{0, {0, 2}}, {3, {1}}, {5, {0, 1, 2}}, {12, {2}}, {18, {0}}, {19, {1}}, {33, {0, 1, 2}}};
   const Step steps = 60;
   // Expected input and cumulative event count after every step, from the definition.
@@ -177,6 +175,7 @@ TEST(Connectivity, PlasticProjectionIsConsistentAcrossLearningSwitches) {
     auto& source = p.add_population<SpikeListSource>("source", 3, spike_list(script));
     auto& probe = p.add_population<InputProbe>("probe", 4);
     auto& projection = p.connect(source, probe, "in", Dense{weights, delays_ms}, TraceStdp{frozen});
+    ASSERT_EQ(projection.delivers_whole_rows(), whole_rows);
     auto& in = p.monitor_state(probe, "in", all_of(probe));
     bool learning = false;
     for (Step s = 0; s < steps; ++s) {
@@ -189,6 +188,22 @@ TEST(Connectivity, PlasticProjectionIsConsistentAcrossLearningSwitches) {
       ASSERT_EQ(projection.events(), expected_events[s]) << "pattern " << pattern << ", step " << s;
     }
   }
+}
+
+TEST(Connectivity, PlasticProjectionIsConsistentAcrossLearningSwitches) {
+  Eigen::MatrixXf delays_ms(3, 4);
+  delays_ms << 0.0f, 0.3f, 1.0f, 2.0f,  //
+               0.1f, 0.1f, 0.0f, 1.5f,  //
+               2.0f, 0.0f, 0.7f, 0.2f;
+  expect_consistent_across_learning_switches(delays_ms, false);
+}
+
+TEST(Connectivity, WholeRowProjectionIsConsistentAcrossLearningSwitches) {
+  Eigen::MatrixXf delays_ms(3, 4);
+  delays_ms << 0.0f, 0.0f, 0.0f, 0.0f,  //
+               1.5f, 1.5f, 1.5f, 1.5f,  //
+               0.7f, 0.7f, 0.7f, 0.7f;
+  expect_consistent_across_learning_switches(delays_ms, true);
 }
 
 }  // namespace

@@ -59,14 +59,36 @@ class MatrixProjection final : public ProjectionBase {
   Step max_delay_steps() const override { return matrix_.max_delay_steps(); }
   std::size_t synapse_count() const override { return matrix_.size(); }
 
+  // Whole-row delivery: when every source reaches every target, in target order, with one delay
+  // per source (a dense projection whose delays are per source, not per synapse), a spike
+  // delivers its row as one contiguous, vectorised pass. The sums, the order they are formed in
+  // and the plasticity rule's updates are those of the synapse-by-synapse path, which stays
+  // selectable for comparison before the first step.
+  bool delivers_whole_rows() const { return whole_rows_; }
+  void set_whole_row_delivery(bool on) {
+    if (first_step_ != kNotYet)
+      fail_parameter("projection {} -> {}: the delivery path can only be chosen before the first step", source_.name(),
+                     target_.name());
+    if (on && row_delay_.empty())
+      fail_parameter("projection {} -> {}: whole-row delivery needs every source connected to every target with one "
+                     "delay per source", source_.name(), target_.name());
+    whole_rows_ = on;
+  }
+
   void deliver_pre(const StepContext& ctx) override {
     if (first_step_ == kNotYet) first_step_ = ctx.step;
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
-    if (static_weights_mode_)
+    if (whole_rows_) {
+      if (static_weights_mode_)
+        deliver_static_rows(ctx.step);
+      else
+        deliver_learning_rows(ctx);
+    } else if (static_weights_mode_) {
       deliver_static(ctx.step);
-    else
+    } else {
       deliver_learning(ctx);
+    }
   }
 
   void deliver_post(const StepContext& ctx) override {
@@ -108,6 +130,57 @@ class MatrixProjection final : public ProjectionBase {
       events_ += count;
     }
     flush_arrivals(arrivals);
+  }
+
+  // Whole rows, learning mode: a spike joins the list of its arrival step when it is emitted
+  // (lists fill in emission order, so each is oldest spike first, as in_flight_ is) and delivers
+  // its row at that step with the weights of that step.
+  void deliver_learning_rows(const StepContext& ctx) {
+    const std::size_t n = matrix_.targets();
+    for (Index s : source_.spikes())
+      row_arrivals_[static_cast<std::size_t>(ctx.step + row_delay_[s]) & ring_mask_].push_back(s);
+    auto& arriving = row_arrivals_[static_cast<std::size_t>(ctx.step) & ring_mask_];
+    float* __restrict arrivals = arrivals_.data();
+    if (!arriving.empty()) {
+      auto update = rule_.begin_step(matrix_, ctx);
+      float* weights = matrix_.weights().data();
+      for (Index s : arriving) {
+        rule_.on_arrival(matrix_.group_index(s, row_delay_[s]), ctx.step);
+        deliver_row(arrivals, weights, matrix_.row_begin(s), static_cast<Index>(n), update);
+      }
+      events_ += arriving.size() * n;
+      arriving.clear();
+    }
+    flush_arrivals(arrivals);
+  }
+
+  // One row: each weight to its target's sum, then the rule's update of it. The update comes by
+  // value so that its pointers stay in registers and the loop vectorises.
+  template <class Update>
+  static void deliver_row(float* __restrict arrivals, float* weights, std::uint32_t first, Index n,
+                          const Update update) {
+    float* __restrict weight = weights + first;
+    for (Index j = 0; j < n; ++j) {  // 32-bit like the rule's target ids, so no index can wrap
+      float w = weight[j];
+      arrivals[j] += w;
+      update(first + j, j, w);
+      weight[j] = w;
+    }
+  }
+
+  // Whole rows, static mode: a spike's row is added to the ring slot of its arrival when emitted.
+  void deliver_static_rows(Step now) {
+    const std::size_t n = matrix_.targets(), slot = static_cast<std::size_t>(now) & ring_mask_;
+    const float* weights = matrix_.weights().data();
+    for (Index s : source_.spikes()) {
+      const std::size_t arrival = static_cast<std::size_t>(now + row_delay_[s]) & ring_mask_;
+      float* __restrict sums = ring_.data() + arrival * n;
+      const float* __restrict weight = weights + matrix_.row_begin(s);
+      for (std::size_t j = 0; j < n; ++j) sums[j] += weight[j];
+      arrival_count_[arrival] += static_cast<std::uint32_t>(n);
+    }
+    events_ += std::exchange(arrival_count_[slot], 0u);
+    flush_arrivals(ring_.data() + slot * n);
   }
 
   // Lists the synapses arriving at step `now`, in delivery order, in arriving_ and returns how
@@ -240,23 +313,49 @@ class MatrixProjection final : public ProjectionBase {
         }
       in_flight_.clear();
       in_flight_head_ = 0;
+      for (auto& list : row_arrivals_) list.clear();
     } else {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
-      for (Step age = reach; age >= 1; --age) add_in_flight(source_.history().at(now - age), now - age);
+      for (Step age = reach; age >= 1; --age) {
+        if (!whole_rows_) {
+          add_in_flight(source_.history().at(now - age), now - age);
+          continue;
+        }
+        for (Index s : source_.history().at(now - age))
+          if (row_delay_[s] >= age)
+            row_arrivals_[static_cast<std::size_t>(now - age + row_delay_[s]) & ring_mask_].push_back(s);
+      }
     }
     static_weights_mode_ = to_static;
   }
 
-  void allocate_ring() {
-    const std::size_t n = matrix_.targets();
+  static std::size_t ring_slots(const SynapseMatrix& m) {
     std::size_t slots = 1;
-    while (slots < static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) slots *= 2;
+    while (slots < static_cast<std::size_t>(m.max_delay_steps()) + 1) slots *= 2;
+    return slots;
+  }
+
+  // The one delay of each source's row when every row holds every target in order with one
+  // delay, else empty.
+  static std::vector<std::uint16_t> row_delays_of(const SynapseMatrix& m) {
+    std::vector<std::uint16_t> delays(m.sources());
+    for (Index s = 0; s < m.sources(); ++s) {
+      const std::uint32_t first = m.row_begin(s);
+      if (m.row_end(s) - first != m.targets()) return {};
+      delays[s] = m.targets() == 0 ? 0 : m.delay(first);
+      for (std::uint32_t j = 0; j < m.targets(); ++j)
+        if (m.target(first + j) != j || m.delay(first + j) != delays[s]) return {};
+    }
+    return delays;
+  }
+
+  void allocate_ring() {
+    const std::size_t n = matrix_.targets(), slots = ring_slots(matrix_);
     ring_.assign(slots * n, 0.f);
     arrival_count_.assign(slots, 0);
-    ring_mask_ = slots - 1;
-    if ((static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) * n <= UINT32_MAX) {
+    if (!whole_rows_ && (static_cast<std::size_t>(matrix_.max_delay_steps()) + 1) * n <= UINT32_MAX) {
       ring_offset_.resize(matrix_.size());
       for (std::uint32_t k = 0; k < matrix_.size(); ++k)
         ring_offset_[k] = static_cast<std::uint32_t>(matrix_.delay(k) * n + matrix_.target(k));
@@ -286,6 +385,12 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<InFlight> in_flight_;
   std::size_t in_flight_head_ = 0;
   std::size_t largest_group_ = largest_group_of(matrix_);
+  std::vector<std::uint16_t> row_delay_ = row_delays_of(matrix_);  // per source; empty: rows are not whole
+  bool whole_rows_ = !row_delay_.empty();
+  std::size_t ring_mask_ = ring_slots(matrix_) - 1;
+  // Whole rows, learning mode: the sources whose spikes arrive at each ring slot's step.
+  std::vector<std::vector<Index>> row_arrivals_ =
+      std::vector<std::vector<Index>>(whole_rows_ ? ring_mask_ + 1 : 0);
   // The first step this projection delivered: spikes emitted before it existed never arrive.
   static constexpr Step kNotYet = INT64_MIN;
   Step first_step_ = kNotYet;
@@ -294,7 +399,6 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot, static mode
   std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target, static mode
-  std::size_t ring_mask_ = 0;
 };
 
 }  // namespace neuroshard

@@ -68,6 +68,8 @@ class ExpertNetwork {
   std::uint64_t synaptic_events() const { return plastic_ ? plastic_->events() : 0; }
   const Partition& partition() const { return *partition_; }
   bool mean_drive() const { return drive_ != nullptr; }
+  // Input spikes reach the neurons as whole rows (InputDelays::PerSource), not synapse by synapse.
+  bool delivers_whole_rows() const { return plastic_ && plastic_->delivers_whole_rows(); }
 
  private:
   void set_input_rates(std::span<const float> rates);

@@ -28,6 +28,13 @@ enum class InputGain {
   Calibrated,  // pixels stable between the traverses on the calibration block weigh more (input_gain.hpp)
 };
 
+// How the input synapses' delays are drawn (a training-time variant: part of the network).
+enum class InputDelays {
+  PerSynapse,  // the reference: every input synapse its own delay U[0, max_delay_ms)
+  PerSource,   // one delay U[0, max_delay_ms) per input, shared by its synapses onto every neuron:
+               // each input spike then reaches all neurons at once, delivered as one whole row
+};
+
 // How an expert is simulated while it answers (record and query passes; training is always exact).
 enum class QueryMode {
   Exact,      // the reference: Poisson input spikes through delayed synapses, dt and schedule of training
@@ -55,6 +62,7 @@ struct ExpertConfig {
   float w_inh_to_exc = 17.0f;
   double initial_weight_scale = 0.3;  // w0 = scale * (U[0,1) + 0.01)
   double max_delay_ms = 10.0;         // input delays U[0, max)
+  InputDelays input_delays = InputDelays::PerSynapse;
 
   // Schedule of one presentation and of training.
   double stimulus_ms = 350;
@@ -94,5 +102,6 @@ std::vector<float> input_rates(const PlaceImage& image, const ExpertConfig& conf
 std::string_view to_string(ThetaAtTest value);
 std::string_view to_string(InputGain value);
 std::string_view to_string(QueryMode value);
+std::string_view to_string(InputDelays value);
 
 }  // namespace neuroshard::ensemble

@@ -65,7 +65,11 @@ class TraceStdp {
   struct PreUpdate {
     const float* __restrict increment;
     float w_min, w_max;
-    void operator()(std::uint32_t, Index j, float& w) const { w = std::clamp(w + increment[j], w_min, w_max); }
+    // std::clamp's result by value (it returns a reference, which keeps a row loop scalar).
+    void operator()(std::uint32_t, Index j, float& w) const {
+      const float v = w + increment[j];
+      w = v < w_min ? w_min : (w_max < v ? w_max : v);
+    }
   };
 
   // Before the arrivals of a step: the pre-term increment of every target, sign * nu_pre * post1

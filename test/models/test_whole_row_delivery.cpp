@@ -1,0 +1,154 @@
+// Whole-row delivery (MatrixProjection, a dense projection with one delay per source) against the
+// synapse-by-synapse path on the same network: a small expert (Poisson inputs -> adaptive LIF <->
+// LIF, trace STDP of both signs), learning switched on and off while spikes are in flight, weight
+// normalisation between presentations. The two paths must give the same bits: every spike, every
+// weight, every trace and the event count.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "../support/time_step.hpp"
+#include "neuroshard/models/all.hpp"
+
+namespace {
+
+using namespace neuroshard;
+using namespace neuroshard::models;
+
+using neuroshard::test_support::kDt;
+
+constexpr Index kInputs = 64, kNeurons = 16;
+
+// One delay per input (rows constant) when per_source, else one per synapse.
+Dense input_connectivity(bool per_source) {
+  RandomStream rng(11, {3});
+  Eigen::MatrixXf w(kInputs, kNeurons), d(kInputs, kNeurons);
+  for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = float(0.6 * rng.uniform());
+  for (Eigen::Index i = 0; i < d.rows(); ++i) {
+    const float row_delay = float(3.0 * rng.uniform());
+    for (Eigen::Index j = 0; j < d.cols(); ++j) d(i, j) = per_source ? row_delay : float(3.0 * rng.uniform());
+  }
+  return {w, d};
+}
+
+struct SmallExpert {
+  Partition partition{{.dt_ms = kDt, .seed = 5, .max_delay_ms = 4.0}};
+  Population<PoissonSource>& input = partition.add_population<PoissonSource>("input", kInputs);
+  Population<LifCondAdaptive>& exc = partition.add_population<LifCondAdaptive>("exc", kNeurons);
+  Population<LifCond>& inh = partition.add_population<LifCond>("inh", kNeurons);
+  MatrixProjection<TraceStdp>& plastic;
+  SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
+  SpikeRasterMonitor& input_spikes = partition.monitor_spikes(input);
+
+  SmallExpert(const Dense& connectivity, PreTermSign sign, bool whole_rows)
+      : plastic(partition.connect(input, exc, "ge", connectivity, TraceStdp{{.pre_sign = sign}})) {
+    partition.connect(exc, inh, "ge", OneToOne{10.4f});
+    partition.connect(inh, exc, "gi", AllToAllButSelf{17.0f});
+    plastic.set_whole_row_delivery(whole_rows);
+  }
+
+  // Presentations of 60 ms with learning toggled at fixed steps inside them, then 20 ms of rest.
+  void run() {
+    std::vector<float> rates(kInputs);
+    for (Index i = 0; i < kInputs; ++i) rates[i] = 40.f + float(i % 9) * 6.f;
+    const std::vector<Step> toggles{7, 13, 14, 150, 333, 334, 335, 520};
+    for (int presentation = 0; presentation < 4; ++presentation) {
+      normalise_incoming(plastic.matrix(), 40.0);
+      input.state().set_rates(rates);
+      bool learning = presentation != 2;  // one presentation starts with learning off
+      for (Step s = 0; s < 800; ++s) {
+        for (Step t : toggles)
+          if (t == s) learning = !learning;
+        partition.set_learning(learning);
+        if (s == 600) input.state().set_all(0.f);
+        partition.step();
+      }
+      std::rotate(rates.begin(), rates.begin() + 5, rates.end());
+    }
+  }
+};
+
+std::vector<std::uint32_t> bits(std::span<const float> values) {
+  std::vector<std::uint32_t> out(values.size());
+  std::memcpy(out.data(), values.data(), values.size() * sizeof(float));
+  return out;
+}
+
+class WholeRowDelivery : public ::testing::TestWithParam<PreTermSign> {};
+
+TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
+  const Dense connectivity = input_connectivity(true);
+  SmallExpert rows(connectivity, GetParam(), true), synapses(connectivity, GetParam(), false);
+  ASSERT_TRUE(rows.plastic.delivers_whole_rows());
+  ASSERT_FALSE(synapses.plastic.delivers_whole_rows());
+  SynapseMatrix untrained = rows.plastic.matrix();
+  normalise_incoming(untrained, 40.0);
+  rows.run();
+  synapses.run();
+
+  ASSERT_EQ(rows.input_spikes.events(), synapses.input_spikes.events());
+  ASSERT_GT(rows.exc_spikes.events().size(), 50u) << "the test needs post-synaptic spikes for STDP";
+  EXPECT_EQ(rows.exc_spikes.events(), synapses.exc_spikes.events());
+  EXPECT_EQ(bits(rows.plastic.matrix().weights()), bits(synapses.plastic.matrix().weights()));
+  EXPECT_EQ(rows.plastic.events(), synapses.plastic.events());
+  EXPECT_GT(rows.plastic.events(), 0u);
+  const Step now = rows.partition.now();
+  for (std::uint32_t k = 0; k < rows.plastic.matrix().size(); ++k)
+    ASSERT_EQ(rows.plastic.rule().pre_trace(k, now), synapses.plastic.rule().pre_trace(k, now)) << "synapse " << k;
+  for (Index j = 0; j < kNeurons; ++j) {
+    EXPECT_EQ(rows.exc.state().v[j], synapses.exc.state().v[j]) << "neuron " << j;
+    EXPECT_EQ(rows.exc.state().ge[j], synapses.exc.state().ge[j]) << "neuron " << j;
+  }
+  // And learning changed the weights: the comparison is not of two untouched matrices.
+  float largest_change = 0.f;
+  for (std::uint32_t k = 0; k < untrained.size(); ++k)
+    largest_change = std::max(largest_change, std::abs(rows.plastic.matrix().weights()[k] - untrained.weights()[k]));
+  EXPECT_GT(largest_change, 1e-3f);
+}
+
+INSTANTIATE_TEST_SUITE_P(PreTerm, WholeRowDelivery, ::testing::Values(PreTermSign::Potentiate, PreTermSign::Depress));
+
+TEST(WholeRowDelivery, IsChosenOnlyForRowsOfEveryTargetWithOneDelay) {
+  Partition p({.dt_ms = kDt});
+  auto& source = p.add_population<PoissonSource>("source", 3);
+  auto& target = p.add_population<LifCond>("target", 4);
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Constant(3, 4, 0.5f);
+  EXPECT_TRUE(p.connect(source, target, "ge", Dense{w, {}, 1.0}).delivers_whole_rows());
+  EXPECT_TRUE(p.connect(source, target, "ge", Dense{w}, TraceStdp{}).delivers_whole_rows());
+  Eigen::MatrixXf per_synapse = Eigen::MatrixXf::Constant(3, 4, 1.0f);
+  per_synapse(1, 2) = 0.5f;
+  auto& mixed = p.connect(source, target, "ge", Dense{w, per_synapse}, TraceStdp{});
+  EXPECT_FALSE(mixed.delivers_whole_rows());
+  try {
+    mixed.set_whole_row_delivery(true);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("one delay per source"), std::string::npos) << e.what();
+  }
+  // Source 0 misses target 3: not a whole row.
+  auto& sparse = p.connect(source, target, "ge", Sparse{{0, 3, 7, 11}, {0, 1, 2, 0, 1, 2, 3, 0, 1, 2, 3},
+                                                        std::vector<float>(11, 0.5f)});
+  EXPECT_FALSE(sparse.delivers_whole_rows());
+}
+
+TEST(WholeRowDelivery, PathIsChosenBeforeTheFirstStep) {
+  Partition p({.dt_ms = kDt});
+  auto& source = p.add_population<PoissonSource>("source", 3);
+  auto& target = p.add_population<LifCond>("target", 4);
+  auto& projection = p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Constant(3, 4, 0.5f)}, TraceStdp{});
+  projection.set_whole_row_delivery(false);
+  projection.set_whole_row_delivery(true);
+  p.step();
+  try {
+    projection.set_whole_row_delivery(false);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("before the first step"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
