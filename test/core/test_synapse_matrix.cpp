@@ -114,6 +114,24 @@ TEST_F(SynapseMatrixLayout, WeightsAreWritableInPlace) {
   for (std::uint32_t k = 0; k < m.size(); ++k) EXPECT_EQ(m.weights()[k] == 5.f, m.target(k) == 1) << "synapse " << k;
 }
 
+TEST(SynapseMatrix, DenseRowsMeansEveryTargetOnceInTargetOrder) {
+  const auto build = [](auto delay_of, bool skip_one) {
+    std::vector<Synapse> synapses;
+    for (Index i = 0; i < 4; ++i)
+      for (Index j = 0; j < 5; ++j)
+        if (!(skip_one && i == 2 && j == 3)) synapses.push_back({i, j, 1.f, delay_of(i, j)});
+    return SynapseMatrix(4, 5, synapses);
+  };
+  const auto one_delay = [](Index, Index) { return std::uint16_t{2}; };
+  const auto per_source = [](Index i, Index) { return std::uint16_t(i * 3); };
+  const auto per_synapse = [](Index, Index j) { return std::uint16_t(4 - j); };  // reverses each row
+  EXPECT_TRUE(build(one_delay, false).dense_rows());
+  EXPECT_TRUE(build(per_source, false).dense_rows());
+  EXPECT_FALSE(build(per_synapse, false).dense_rows());
+  EXPECT_FALSE(build(one_delay, true).dense_rows());
+  EXPECT_FALSE(SynapseMatrix(3, 2, std::vector<Synapse>{}).dense_rows());
+}
+
 TEST(SynapseMatrix, EmptyMatrix) {
   SynapseMatrix m(3, 2, std::vector<Synapse>{});
   EXPECT_EQ(m.size(), 0u);

@@ -2,6 +2,7 @@
 // ratios; a target without input weight is left alone.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -51,6 +52,31 @@ TEST(WeightNormalisation, ColumnSumsEqualTheTotalAndRatiosAreKept) {
   const std::vector<float> once(m.weights().begin(), m.weights().end());
   normalise_incoming(m, 78.0);
   for (std::size_t k = 0; k < once.size(); ++k) EXPECT_FLOAT_EQ(m.weights()[k], once[k]);
+}
+
+// A dense matrix with one delay per source is normalised row by row (vectorised); the result must
+// be the bits of the general path, which the same weights take with delays that reorder the rows.
+TEST(WeightNormalisation, DenseRowsGiveTheBitsOfTheGeneralPath) {
+  RandomStream rng(9, {2});
+  std::vector<Synapse> dense, reordered;
+  for (Index i = 0; i < 50; ++i)
+    for (Index j = 0; j < 37; ++j) {
+      const float w = float(0.3 * (rng.uniform() + 0.01));
+      dense.push_back({i, j, w, std::uint16_t(i % 7)});
+      reordered.push_back({i, j, w, std::uint16_t((i + j) % 7)});
+    }
+  SynapseMatrix rows(50, 37, dense), general(50, 37, reordered);
+  ASSERT_TRUE(rows.dense_rows());
+  ASSERT_FALSE(general.dense_rows());
+  normalise_incoming(rows, 78.0);
+  normalise_incoming(general, 78.0);
+  for (Index j = 0; j < 37; ++j) {
+    const auto a = rows.column(j), b = general.column(j);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(rows.weights()[a[i]]), std::bit_cast<std::uint32_t>(general.weights()[b[i]]))
+          << "source " << i << ", target " << j;
+  }
 }
 
 TEST(WeightNormalisation, ProjectionDeliversTheNormalisedWeights) {

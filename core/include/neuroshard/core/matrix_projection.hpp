@@ -340,13 +340,13 @@ class MatrixProjection final : public ProjectionBase {
   // The one delay of each source's row when every row holds every target in order with one
   // delay, else empty.
   static std::vector<std::uint16_t> row_delays_of(const SynapseMatrix& m) {
+    if (!m.dense_rows() || m.targets() == 0) return {};
     std::vector<std::uint16_t> delays(m.sources());
     for (Index s = 0; s < m.sources(); ++s) {
       const std::uint32_t first = m.row_begin(s);
-      if (m.row_end(s) - first != m.targets()) return {};
-      delays[s] = m.targets() == 0 ? 0 : m.delay(first);
+      delays[s] = m.delay(first);
       for (std::uint32_t j = 0; j < m.targets(); ++j)
-        if (m.target(first + j) != j || m.delay(first + j) != delays[s]) return {};
+        if (m.delay(first + j) != delays[s]) return {};
     }
     return delays;
   }

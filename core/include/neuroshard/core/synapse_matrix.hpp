@@ -48,6 +48,10 @@ class SynapseMatrix {
     return {group_offset_.data() + group_of(source, 0), stride() + 1};
   }
 
+  // Every source reaches every target once and each row lists them in target order: synapse k is
+  // source k / targets() onto target k % targets() (a dense matrix, row-major).
+  bool dense_rows() const { return dense_rows_; }
+
   // Synapse ids ending on `target`, ordered by source.
   std::span<const std::uint32_t> column(Index target) const {
     return {column_synapse_.data() + column_offset_[target], column_synapse_.data() + column_offset_[target + 1]};
@@ -76,6 +80,7 @@ class SynapseMatrix {
   std::vector<float> weight_;
   std::vector<std::uint32_t> column_offset_;  // targets + 1
   std::vector<std::uint32_t> column_synapse_;
+  bool dense_rows_ = false;
 };
 
 }  // namespace neuroshard
