@@ -5,11 +5,12 @@
 //
 // The schedule trains, tests, and also switches learning on and off in the middle of an image,
 // while spikes are in flight; a second expert (another seed, the depressing pre-synaptic term)
-// trains and tests once more. Usage: expert_fingerprint [training presentations = 4]
+// trains and tests once more. Usage: expert_fingerprint [--ieee] [training presentations = 4]
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "reference_expert_network.hpp"
@@ -101,11 +102,16 @@ struct Observed {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --ieee: subnormal floats kept (PartitionConfig::flush_subnormals off). The lines of spikes,
+  // weights, traces, theta and v must be those of the default run; only the conductances' may
+  // differ, in their subnormal tails.
+  const bool ieee = argc > 1 && std::string_view(argv[1]) == "--ieee";
+  if (ieee) --argc, ++argv;
   const int training = argc > 1 ? std::atoi(argv[1]) : 4;
   const auto summer = bench::nordland_rates("images-05000.png");
   const auto other = bench::nordland_rates("images-05100.png");
 
-  bench::ReferenceExpert expert;
+  bench::ReferenceExpert expert({.flush_subnormals = !ieee});
   Observed observed{expert};
   for (int i = 0; i < training; ++i) expert.present(i % 2 ? other : summer, true);
   observed.report_spikes("training");
@@ -136,7 +142,8 @@ int main(int argc, char** argv) {
   observed.report_state("end");
 
   // Another seed and the original (depressing) pre-synaptic term of Diehl & Cook.
-  bench::ReferenceExpert depressing(2, {.pre_sign = models::PreTermSign::Depress});
+  bench::ReferenceExpert depressing(
+      {.seed = 2, .stdp = {.pre_sign = models::PreTermSign::Depress}, .flush_subnormals = !ieee});
   Observed observed_depressing{depressing};
   depressing.present(other, true);
   depressing.present(summer, true);

@@ -12,7 +12,7 @@ namespace {
 void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images,
              bool per_source_delays = false) {
   using namespace neuroshard;
-  bench::ReferenceExpert expert(1, {}, per_source_delays);
+  bench::ReferenceExpert expert({.per_source_delays = per_source_delays});
   for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
   std::uint64_t spikes = 0;

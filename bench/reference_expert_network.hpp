@@ -29,6 +29,16 @@ inline std::vector<std::vector<float>> block_rates() {
   return block;
 }
 
+struct ReferenceExpertOptions {
+  std::uint64_t seed = 1;
+  models::TraceStdp::Parameters stdp{};
+  // Input delays: the reference draws one per synapse; per_source_delays draws one per input
+  // (every synapse of an input shares it), which the engine delivers as whole rows.
+  bool per_source_delays = false;
+  // As the place-recognition experts run (PartitionConfig::flush_subnormals).
+  bool flush_subnormals = true;
+};
+
 struct ReferenceExpert {
   Partition partition;
   Population<models::PoissonSource>& input;
@@ -37,15 +47,12 @@ struct ReferenceExpert {
   MatrixProjection<models::TraceStdp>& plastic;
   SpikeCountMonitor& counts;
 
-  // Input delays: the reference draws one per synapse; per_source_delays draws one per input
-  // (every synapse of an input shares it), which the engine delivers as whole rows.
-  explicit ReferenceExpert(std::uint64_t seed = 1, const models::TraceStdp::Parameters& stdp = {},
-                           bool per_source_delays = false)
-      : partition({.dt_ms = 0.1, .seed = seed}),
+  explicit ReferenceExpert(const ReferenceExpertOptions& o = {})
+      : partition({.dt_ms = 0.1, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),
-        plastic(partition.connect(input, exc, "ge", dense_input(seed, per_source_delays), models::TraceStdp{stdp})),
+        plastic(partition.connect(input, exc, "ge", dense_input(o.seed, o.per_source_delays), models::TraceStdp{o.stdp})),
         counts(partition.monitor_spike_counts(exc)) {
     partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
     partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "subnormal_flush.hpp"
+
 namespace neuroshard {
 
 Partition::Partition(const PartitionConfig& config)
@@ -50,6 +52,16 @@ StateTraceMonitor& Partition::monitor_state(const PopulationBase& population, st
 // One step in the reference order: integrate, threshold, pre-synaptic delivery (including
 // zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
 void Partition::step() {
+  const detail::FlushSubnormals mode(config_.flush_subnormals);
+  advance();
+}
+
+void Partition::run_steps(Step steps) {
+  const detail::FlushSubnormals mode(config_.flush_subnormals);
+  for (Step s = 0; s < steps; ++s) advance();
+}
+
+void Partition::advance() {
   const StepContext ctx{now_, time_.dt_ms(), learning_, &rng_};
   for (auto& p : populations_) p->integrate(ctx);
   for (auto& p : populations_) {
@@ -63,9 +75,6 @@ void Partition::step() {
   ++now_;
 }
 
-void Partition::run_steps(Step steps) {
-  for (Step s = 0; s < steps; ++s) step();
-}
 
 PopulationBase& Partition::population(std::string_view name) const {
   for (auto& p : populations_)

@@ -53,7 +53,9 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
           PartitionConfig{.dt_ms = uses_mean_drive(config, pass) ? config.query.dt_ms : config.dt_ms,
                           .seed = model.seed,
                           .key = model.block * 8 + static_cast<std::uint64_t>(pass),
-                          .max_delay_ms = config.max_delay_ms + 1.0})) {
+                          .max_delay_ms = config.max_delay_ms + 1.0,
+                          // The same spikes and weights, faster (PartitionConfig).
+                          .flush_subnormals = true})) {
   if (model.weights.rows() != Eigen::Index(config.inputs) || model.weights.cols() != Eigen::Index(config.excitatory))
     fail_parameter("expert {}: weights are {}x{}, the configuration expects {}x{}", model.block, model.weights.rows(),
                    model.weights.cols(), config.inputs, config.excitatory);

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <vector>
 
+#include "../support/float_bits.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -19,6 +20,7 @@ namespace {
 using namespace neuroshard;
 using namespace neuroshard::models;
 
+using neuroshard::test_support::float_bits;
 using neuroshard::test_support::kDt;
 
 constexpr Index kInputs = 64, kNeurons = 16;
@@ -72,12 +74,6 @@ struct SmallExpert {
   }
 };
 
-std::vector<std::uint32_t> bits(std::span<const float> values) {
-  std::vector<std::uint32_t> out(values.size());
-  std::memcpy(out.data(), values.data(), values.size() * sizeof(float));
-  return out;
-}
-
 class WholeRowDelivery : public ::testing::TestWithParam<PreTermSign> {};
 
 TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
@@ -93,7 +89,7 @@ TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
   ASSERT_EQ(rows.input_spikes.events(), synapses.input_spikes.events());
   ASSERT_GT(rows.exc_spikes.events().size(), 50u) << "the test needs post-synaptic spikes for STDP";
   EXPECT_EQ(rows.exc_spikes.events(), synapses.exc_spikes.events());
-  EXPECT_EQ(bits(rows.plastic.matrix().weights()), bits(synapses.plastic.matrix().weights()));
+  EXPECT_EQ(float_bits(rows.plastic.matrix().weights()), float_bits(synapses.plastic.matrix().weights()));
   EXPECT_EQ(rows.plastic.events(), synapses.plastic.events());
   EXPECT_GT(rows.plastic.events(), 0u);
   const Step now = rows.partition.now();

@@ -21,6 +21,12 @@ struct PartitionConfig {
   std::uint64_t seed = 0;
   std::uint64_t key = 0;          // identifies the partition in the seed (for example an expert index)
   double max_delay_ms = 25.0;     // length of the spike queues: the longest delay a projection may have
+  // Treat subnormal floats as zero while the partition advances (flush-to-zero, denormals-are-
+  // zero). Off: IEEE arithmetic throughout. On: faster where conductances decay through the
+  // subnormal range. A subnormal conductance's term in dv is far below half an ulp of a
+  // membrane potential of millivolt size, so for such models the spikes and weights are the
+  // same bits either way; only the subnormal tails of the decaying variables read as zero.
+  bool flush_subnormals = false;
 };
 
 // What a connectivity description (models/connectivity.hpp) needs to build its projection.
@@ -97,6 +103,7 @@ class Partition {
     return ref;
   }
   bool owns(const PopulationBase& population) const;
+  void advance();  // one step, in the floating-point mode step() and run_steps() have set
 
   PartitionConfig config_;
   TimeGrid time_;
