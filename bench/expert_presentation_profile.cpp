@@ -1,7 +1,8 @@
 // Instruction profile of one kind of presentation, for callgrind: the same expert and images as
 // expert_presentation_bench, warmed up by three training presentations, then `count`
 // presentations with learning on (train, or block: the 25 images of a training block in turn)
-// or off (test). Only those presentations are collected:
+// or off (test), with the reference's per-synapse input delays or (block-per-source, ...) one
+// delay per input. Only those presentations are collected:
 //   valgrind --tool=callgrind --collect-atstart=no expert_presentation_profile train 3
 // Instruction counts are stable where timings on a shared machine are not.
 #include <cstdio>
@@ -18,13 +19,16 @@
 #include "reference_expert_network.hpp"
 
 int main(int argc, char** argv) {
-  const std::string mode = argc > 1 ? argv[1] : "";
+  std::string mode = argc > 1 ? argv[1] : "";
+  // The -per-source forms: one input delay per input, delivered as whole rows.
+  const bool per_source = mode.ends_with("-per-source");
+  if (per_source) mode.resize(mode.size() - std::string("-per-source").size());
   if (mode != "train" && mode != "test" && mode != "block") {
-    std::fprintf(stderr, "usage: %s train|test|block [presentations = 3]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s train|test|block[-per-source] [presentations = 3]\n", argv[0]);
     return 2;
   }
   const int count = argc > 2 ? std::atoi(argv[2]) : 3;
-  neuroshard::bench::ReferenceExpert expert;
+  neuroshard::bench::ReferenceExpert expert({.per_source_delays = per_source});
   // block: training on the 25 images of one block in turn; train / test: one image again and again.
   const auto images = mode == "block" ? neuroshard::bench::block_rates()
                                       : std::vector<std::vector<float>>{neuroshard::bench::nordland_rates()};
