@@ -581,7 +581,7 @@ TEST_F(ConfigFile, MissingFileAndUnknownExtensionAreNamed) {
 
 TEST(ShippedConfigs, AllLoad) {
   std::size_t loaded = 0;
-  for (const auto& entry : fs::directory_iterator(kConfigs)) {
+  for (const auto& entry : fs::recursive_directory_iterator(kConfigs)) {  // configs/variants/ too
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
     const ProtocolConfig c = load_protocol_config(entry.path());
@@ -590,7 +590,7 @@ TEST(ShippedConfigs, AllLoad) {
     EXPECT_TRUE(fs::exists(c.data_root)) << c.data_root;
     ++loaded;
   }
-  EXPECT_GE(loaded, 3u);
+  EXPECT_GE(loaded, 15u);
 }
 
 }  // namespace
