@@ -178,7 +178,7 @@ TEST(Delays, SpikeQueueWrapsAroundOverLongRuns) {
   auto& source = partition.add_population<SpikeListSource>("source", 3, spike_list(emissions));
   auto& probe = partition.add_population<InputProbe>("probe", 3);
   partition.connect(source, probe, "in", Sparse{row_offsets, targets, weights, delays_ms});
-  EXPECT_EQ(source.history().depth(), 11u);
+  EXPECT_GE(source.history().depth(), 11u);  // the queue holds the longest delay's 11 steps
   expect_same_arrivals(observed_arrivals(partition, probe, steps), expected_arrivals(emissions, links, steps));
 }
 

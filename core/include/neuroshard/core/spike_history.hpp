@@ -14,8 +14,12 @@ using Index = std::uint32_t;
 
 class SpikeHistory {
  public:
+  // Holds at least `depth` steps; the ring is a power of two long, so a step finds its slot with a
+  // mask instead of a 64-bit division (several a step, one per population and projection).
   void set_depth(std::size_t depth) {
-    if (depth > slots_.size()) slots_.resize(depth);
+    std::size_t slots = 1;
+    while (slots < depth) slots *= 2;
+    if (slots > slots_.size()) slots_.resize(slots);
   }
   std::size_t depth() const { return slots_.size(); }
 
@@ -45,7 +49,7 @@ class SpikeHistory {
   }
 
  private:
-  std::size_t slot_of(Step t) const { return static_cast<std::size_t>(t % static_cast<Step>(slots_.size())); }
+  std::size_t slot_of(Step t) const { return static_cast<std::size_t>(t) & (slots_.size() - 1); }
   std::vector<std::vector<Index>> slots_{1};
 };
 
