@@ -52,7 +52,8 @@ struct ReferenceExpert {
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),
-        plastic(partition.connect(input, exc, "ge", dense_input(o.seed, o.per_source_delays), models::TraceStdp{o.stdp})),
+        plastic(partition.connect(input, exc, "ge", dense_input(o.seed, o.per_source_delays),
+                                  models::TraceStdp{o.stdp})),
         counts(partition.monitor_spike_counts(exc)) {
     partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
     partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});

@@ -49,8 +49,7 @@ StateTraceMonitor& Partition::monitor_state(const PopulationBase& population, st
   return adopt_monitor(std::make_unique<StateTraceMonitor>(population, variable, std::move(neurons)));
 }
 
-// One step in the reference order: integrate, threshold, pre-synaptic delivery (including
-// zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
+// step() and run_steps() set the thread's floating-point mode for the steps they run.
 void Partition::step() {
   const detail::FlushSubnormals mode(config_.flush_subnormals);
   advance();
@@ -61,6 +60,8 @@ void Partition::run_steps(Step steps) {
   for (Step s = 0; s < steps; ++s) advance();
 }
 
+// One step in the reference order: integrate, threshold, pre-synaptic delivery (including
+// zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
 void Partition::advance() {
   const StepContext ctx{now_, time_.dt_ms(), learning_, &rng_};
   for (auto& p : populations_) p->integrate(ctx);
@@ -74,7 +75,6 @@ void Partition::advance() {
   for (auto& m : monitors_) m->record(ctx);
   ++now_;
 }
-
 
 PopulationBase& Partition::population(std::string_view name) const {
   for (auto& p : populations_)

@@ -17,16 +17,17 @@ ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::
   RandomStream delays(seed, {block, 0x44});   // "D"
   model.weights.resize(n_in, n_e);
   model.delays_ms.resize(n_in, n_e);
-  for (Eigen::Index i = 0; i < n_in; ++i) {
-    const auto source_delay = config.input_delays == InputDelays::PerSource
-                                  ? static_cast<float>(config.max_delay_ms * delays.uniform())
-                                  : 0.f;
-    for (Eigen::Index j = 0; j < n_e; ++j) {
+  for (Eigen::Index i = 0; i < n_in; ++i)
+    for (Eigen::Index j = 0; j < n_e; ++j)
       model.weights(i, j) = static_cast<float>(config.initial_weight_scale * (weights.uniform() + 0.01));
-      model.delays_ms(i, j) = config.input_delays == InputDelays::PerSource
-                                  ? source_delay
-                                  : static_cast<float>(config.max_delay_ms * delays.uniform());
+  // Weights and delays come from streams of their own, so each is drawn in its own loop.
+  for (Eigen::Index i = 0; i < n_in; ++i) {
+    if (config.input_delays == InputDelays::PerSource) {
+      model.delays_ms.row(i).setConstant(static_cast<float>(config.max_delay_ms * delays.uniform()));
+      continue;
     }
+    for (Eigen::Index j = 0; j < n_e; ++j)
+      model.delays_ms(i, j) = static_cast<float>(config.max_delay_ms * delays.uniform());
   }
   model.theta_mv.assign(config.excitatory, static_cast<float>(config.exc.theta_init_mv));
   model.assignment.assign(config.excitatory, kUnassigned);

@@ -4,7 +4,6 @@
 // subnormal and the flushed one a zero. The thread's floating-point mode is restored afterwards.
 #include <gtest/gtest.h>
 
-#include <Eigen/Core>
 #include <bit>
 #include <cfloat>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "../support/float_bits.hpp"
+#include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -23,34 +23,13 @@ using namespace neuroshard::models;
 using neuroshard::test_support::float_bits;
 using neuroshard::test_support::kDt;
 
-struct FlushedOrNot {
-  Partition partition;
-  Population<PoissonSource>& input;
-  Population<LifCondAdaptive>& exc;
-  Population<LifCond>& inh;
-  MatrixProjection<TraceStdp>& plastic;
-  SpikeRasterMonitor& exc_spikes;
-  SpikeRasterMonitor& inh_spikes;
-
-  static Dense input_weights() {
-    RandomStream rng(4, {8});
-    Eigen::MatrixXf w(64, 16), d(64, 16);
-    for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = float(0.6 * rng.uniform());
-    for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = float(3.0 * rng.uniform());
-    return {w, d};
-  }
+struct FlushedOrNot : test_support::SmallExpert {
+  SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
+  SpikeRasterMonitor& inh_spikes = partition.monitor_spikes(inh);
 
   explicit FlushedOrNot(bool flush)
-      : partition({.dt_ms = kDt, .seed = 3, .max_delay_ms = 4.0, .flush_subnormals = flush}),
-        input(partition.add_population<PoissonSource>("input", 64)),
-        exc(partition.add_population<LifCondAdaptive>("exc", 16)),
-        inh(partition.add_population<LifCond>("inh", 16)),
-        plastic(partition.connect(input, exc, "ge", input_weights(), TraceStdp{})),
-        exc_spikes(partition.monitor_spikes(exc)),
-        inh_spikes(partition.monitor_spikes(inh)) {
-    partition.connect(exc, inh, "ge", OneToOne{10.4f});
-    partition.connect(inh, exc, "gi", AllToAllButSelf{17.0f});
-  }
+      : SmallExpert({.dt_ms = kDt, .seed = 3, .max_delay_ms = 4.0, .flush_subnormals = flush},
+                    test_support::small_expert_input(4, 8, false)) {}
 
   // Two presentations with long silences after them, where every conductance decays through the
   // subnormal range to zero; learning on.

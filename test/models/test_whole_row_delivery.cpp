@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/float_bits.hpp"
+#include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
 
@@ -23,33 +24,15 @@ using namespace neuroshard::models;
 using neuroshard::test_support::float_bits;
 using neuroshard::test_support::kDt;
 
-constexpr Index kInputs = 64, kNeurons = 16;
+constexpr Index kInputs = test_support::SmallExpert::kInputs, kNeurons = test_support::SmallExpert::kNeurons;
 
-// One delay per input (rows constant) when per_source, else one per synapse.
-Dense input_connectivity(bool per_source) {
-  RandomStream rng(11, {3});
-  Eigen::MatrixXf w(kInputs, kNeurons), d(kInputs, kNeurons);
-  for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = float(0.6 * rng.uniform());
-  for (Eigen::Index i = 0; i < d.rows(); ++i) {
-    const float row_delay = float(3.0 * rng.uniform());
-    for (Eigen::Index j = 0; j < d.cols(); ++j) d(i, j) = per_source ? row_delay : float(3.0 * rng.uniform());
-  }
-  return {w, d};
-}
-
-struct SmallExpert {
-  Partition partition{{.dt_ms = kDt, .seed = 5, .max_delay_ms = 4.0}};
-  Population<PoissonSource>& input = partition.add_population<PoissonSource>("input", kInputs);
-  Population<LifCondAdaptive>& exc = partition.add_population<LifCondAdaptive>("exc", kNeurons);
-  Population<LifCond>& inh = partition.add_population<LifCond>("inh", kNeurons);
-  MatrixProjection<TraceStdp>& plastic;
+// The small expert on per-source delays, delivered as whole rows or synapse by synapse.
+struct Delivered : test_support::SmallExpert {
   SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
   SpikeRasterMonitor& input_spikes = partition.monitor_spikes(input);
 
-  SmallExpert(const Dense& connectivity, PreTermSign sign, bool whole_rows)
-      : plastic(partition.connect(input, exc, "ge", connectivity, TraceStdp{{.pre_sign = sign}})) {
-    partition.connect(exc, inh, "ge", OneToOne{10.4f});
-    partition.connect(inh, exc, "gi", AllToAllButSelf{17.0f});
+  Delivered(const Dense& connectivity, PreTermSign sign, bool whole_rows)
+      : SmallExpert({.dt_ms = kDt, .seed = 5, .max_delay_ms = 4.0}, connectivity, {.pre_sign = sign}) {
     plastic.set_whole_row_delivery(whole_rows);
   }
 
@@ -77,8 +60,8 @@ struct SmallExpert {
 class WholeRowDelivery : public ::testing::TestWithParam<PreTermSign> {};
 
 TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
-  const Dense connectivity = input_connectivity(true);
-  SmallExpert rows(connectivity, GetParam(), true), synapses(connectivity, GetParam(), false);
+  const Dense connectivity = test_support::small_expert_input(11, 3, true);
+  Delivered rows(connectivity, GetParam(), true), synapses(connectivity, GetParam(), false);
   ASSERT_TRUE(rows.plastic.delivers_whole_rows());
   ASSERT_FALSE(synapses.plastic.delivers_whole_rows());
   SynapseMatrix untrained = rows.plastic.matrix();

@@ -3,6 +3,7 @@
 // per-synapse work is inlined: no virtual call, allocation or branch on the rule per synapse.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <concepts>
 #include <cstring>
 #include <type_traits>
@@ -332,9 +333,7 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   static std::size_t ring_slots(const SynapseMatrix& m) {
-    std::size_t slots = 1;
-    while (slots < static_cast<std::size_t>(m.max_delay_steps()) + 1) slots *= 2;
-    return slots;
+    return std::bit_ceil(static_cast<std::size_t>(m.max_delay_steps()) + 1);
   }
 
   // The one delay of each source's row when every row holds every target in order with one

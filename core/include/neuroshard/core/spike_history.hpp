@@ -2,6 +2,7 @@
 // The spike queue of a population: a ring holding, for each of the last `depth` steps, the ids of
 // the neurons that fired (Auryn's SpikeDelay). A projection with delay d reads slot t - d, so
 // one queue serves every outgoing projection and every per-synapse delay.
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -17,8 +18,7 @@ class SpikeHistory {
   // Holds at least `depth` steps; the ring is a power of two long, so a step finds its slot with a
   // mask instead of a 64-bit division (several a step, one per population and projection).
   void set_depth(std::size_t depth) {
-    std::size_t slots = 1;
-    while (slots < depth) slots *= 2;
+    const std::size_t slots = std::bit_ceil(depth);
     if (slots > slots_.size()) slots_.resize(slots);
   }
   std::size_t depth() const { return slots_.size(); }
