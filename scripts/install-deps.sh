@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian (12, bookworm) packages neuroshard needs to build, test and benchmark.
-# Run as root: sudo scripts/install-deps.sh
+# Installing needs root: run as root, or as a user with sudo, which the script then asks for.
 set -euo pipefail
 
 if [[ ${EUID} -ne 0 ]]; then
-  echo "install-deps.sh: must run as root (sudo scripts/install-deps.sh)" >&2
-  exit 1
+  if ! command -v sudo >/dev/null; then
+    echo "install-deps.sh: installing packages needs root, and sudo is not installed; run it as root" >&2
+    exit 1
+  fi
+  exec sudo "$0" "$@"
 fi
 
 packages=(
