@@ -4,15 +4,17 @@
 // projection); the recurrent E->I and I->E deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "reference_expert_network.hpp"
 
 namespace {
 
 // Presents `images` in turn, one per iteration (a single image: the same one every time).
 void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images,
-             bool per_source_delays = false) {
+             bool per_source_delays = false, double dt_ms = 0.1) {
   using namespace neuroshard;
-  bench::ReferenceExpert expert({.per_source_delays = per_source_delays});
+  bench::ReferenceExpert expert({.per_source_delays = per_source_delays, .dt_ms = dt_ms});
   for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
   std::uint64_t spikes = 0;
@@ -31,7 +33,8 @@ void present(benchmark::State& state, bool learning, const std::vector<std::vect
   state.counters["events_per_s"] = benchmark::Counter(events, benchmark::Counter::kIsRate);
   state.counters["ns_per_event"] =
       benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * 5000.0 * n, benchmark::Counter::kIsRate);
+  const double steps = std::round(500.0 / dt_ms);
+  state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * steps * n, benchmark::Counter::kIsRate);
 }
 
 void BM_TrainPresentation(benchmark::State& state) { present(state, true, {neuroshard::bench::nordland_rates()}); }
@@ -47,12 +50,21 @@ void BM_TrainBlockPerSourceDelays(benchmark::State& state) {
 void BM_TestPresentationPerSourceDelays(benchmark::State& state) {
   present(state, false, {neuroshard::bench::nordland_rates()}, true);
 }
+// The same variant on a 0.25 ms step (configs/variants/nordland-sw-per-source-delays-step-0.25.toml).
+void BM_TrainBlockPerSourceDelaysStep025(benchmark::State& state) {
+  present(state, true, neuroshard::bench::block_rates(), true, 0.25);
+}
+void BM_TestPresentationPerSourceDelaysStep025(benchmark::State& state) {
+  present(state, false, {neuroshard::bench::nordland_rates()}, true, 0.25);
+}
 
 BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TrainBlock)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 BENCHMARK(BM_TrainBlockPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 BENCHMARK(BM_TestPresentationPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainBlockPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TestPresentationPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 

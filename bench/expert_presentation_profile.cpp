@@ -2,7 +2,7 @@
 // expert_presentation_bench, warmed up by three training presentations, then `count`
 // presentations with learning on (train, or block: the 25 images of a training block in turn)
 // or off (test), with the reference's per-synapse input delays or (block-per-source, ...) one
-// delay per input. Only those presentations are collected:
+// delay per input, on the reference's 0.1 ms step or another. Only those presentations are collected:
 //   valgrind --tool=callgrind --collect-atstart=no expert_presentation_profile train 3
 // Instruction counts are stable where timings on a shared machine are not.
 #include <cstdio>
@@ -24,11 +24,12 @@ int main(int argc, char** argv) {
   const bool per_source = mode.ends_with("-per-source");
   if (per_source) mode.resize(mode.size() - std::string("-per-source").size());
   if (mode != "train" && mode != "test" && mode != "block") {
-    std::fprintf(stderr, "usage: %s train|test|block[-per-source] [presentations = 3]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s train|test|block[-per-source] [presentations = 3] [dt_ms = 0.1]\n", argv[0]);
     return 2;
   }
   const int count = argc > 2 ? std::atoi(argv[2]) : 3;
-  neuroshard::bench::ReferenceExpert expert({.per_source_delays = per_source});
+  const double dt_ms = argc > 3 ? std::atof(argv[3]) : 0.1;
+  neuroshard::bench::ReferenceExpert expert({.per_source_delays = per_source, .dt_ms = dt_ms});
   // block: training on the 25 images of one block in turn; train / test: one image again and again.
   const auto images = mode == "block" ? neuroshard::bench::block_rates()
                                       : std::vector<std::vector<float>>{neuroshard::bench::nordland_rates()};

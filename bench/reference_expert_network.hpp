@@ -37,6 +37,7 @@ struct ReferenceExpertOptions {
   bool per_source_delays = false;
   // As the place-recognition experts run (PartitionConfig::flush_subnormals).
   bool flush_subnormals = true;
+  double dt_ms = 0.1;
 };
 
 struct ReferenceExpert {
@@ -48,7 +49,7 @@ struct ReferenceExpert {
   SpikeCountMonitor& counts;
 
   explicit ReferenceExpert(const ReferenceExpertOptions& o = {})
-      : partition({.dt_ms = 0.1, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
+      : partition({.dt_ms = o.dt_ms, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),

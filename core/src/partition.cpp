@@ -60,6 +60,44 @@ void Partition::run_steps(Step steps) {
   for (Step s = 0; s < steps; ++s) advance();
 }
 
+Step Partition::run_steps_relaxed(Step steps) {
+  const detail::FlushSubnormals mode(config_.flush_subnormals);
+  const Step end = now_ + steps;
+  while (now_ < end) {
+    if (quiet_for(end - now_)) {
+      const Step relaxed = end - now_;
+      relax(relaxed);
+      return relaxed;
+    }
+    for (const Step stop = std::min(end, now_ + kQuietCheckSteps); now_ < stop;) advance();
+  }
+  return 0;
+}
+
+bool Partition::quiet_for(Step steps) const {
+  if (last_spike_ >= now_ - max_delay_steps_) return false;  // a spike may still be in flight
+  for (auto& m : monitors_)
+    if (m->samples_every_step()) return false;
+  for (auto& j : projections_)
+    if (j->drives_without_spikes()) return false;
+  const StepContext ctx{now_, time_.dt_ms(), learning_, nullptr};
+  for (auto& p : populations_)
+    if (!p->quiet(ctx, steps)) return false;
+  return true;
+}
+
+// Advances `steps` quiet steps at once. Nothing fires in them, so the spike queues hold empty
+// steps for them, as stepping would have stored.
+void Partition::relax(Step steps) {
+  const StepContext ctx{now_, time_.dt_ms(), learning_, &rng_};
+  for (auto& p : populations_) {
+    p->relax(ctx, steps);
+    const Step depth = static_cast<Step>(p->history().depth());
+    for (Step t = std::max(now_, now_ + steps - depth); t < now_ + steps; ++t) p->store_spikes(t);
+  }
+  now_ += steps;
+}
+
 // One step in the reference order: integrate, threshold, pre-synaptic delivery (including
 // zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
 void Partition::advance() {
@@ -68,6 +106,7 @@ void Partition::advance() {
   for (auto& p : populations_) {
     p->threshold(ctx);
     p->store_spikes(now_);
+    if (!p->spikes().empty()) last_spike_ = now_;
   }
   for (auto& j : projections_) j->deliver_pre(ctx);
   for (auto& j : projections_) j->deliver_post(ctx);

@@ -108,7 +108,10 @@ void ExpertNetwork::rest(double duration_ms, bool learning) {
   partition_->set_learning(learning);
   std::fill(rates_.begin(), rates_.end(), 0.f);
   set_input_rates(rates_);
-  partition_->run(duration_ms);
+  if (config_.rest_integration == RestIntegration::ClosedForm)
+    partition_->run_relaxed(duration_ms);
+  else
+    partition_->run(duration_ms);
 }
 
 std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, bool learning) {

@@ -16,6 +16,9 @@ std::string_view to_string(ThetaAtTest value) {
 }
 std::string_view to_string(InputGain value) { return value == InputGain::None ? "none" : "calibrated"; }
 std::string_view to_string(QueryMode value) { return value == QueryMode::Exact ? "exact" : "mean-drive"; }
+std::string_view to_string(RestIntegration value) {
+  return value == RestIntegration::Stepped ? "stepped" : "closed-form";
+}
 std::string_view to_string(InputDelays value) { return value == InputDelays::PerSynapse ? "per-synapse" : "per-source"; }
 
 std::string ExpertConfig::describe_training() const {
@@ -36,10 +39,13 @@ std::string ExpertConfig::describe_training() const {
       static_cast<int>(i.conductances), s.tau_pre_ms, s.tau_post1_ms, s.tau_post2_ms, s.nu_pre, s.nu_post, s.w_min,
       s.w_max, static_cast<int>(s.pre_sign), w_exc_to_inh, w_inh_to_exc, initial_weight_scale, max_delay_ms,
       stimulus_ms, rest_ms, initial_rest_ms, intensity, epochs, assignment_epochs, normalisation_total) +
-         // Only a gain rule or per-source delays are spelled out, so that hashes of configurations
-         // without them are those written before the variants existed.
+         // Only a gain rule, per-source delays or closed-form rests are spelled out, so that hashes
+         // of configurations without them are those written before the variants existed.
          (input_delays == InputDelays::PerSynapse ? std::string()
                                                   : fmt::format(" input_delays={}", to_string(input_delays))) +
+         (rest_integration == RestIntegration::Stepped
+              ? std::string()
+              : fmt::format(" rest_integration={}", to_string(rest_integration))) +
          (input_gain_rule == InputGain::None ? std::string() : fmt::format(" input_gain={}", to_string(input_gain_rule))) +
          (input_gain_power == 1.0 ? std::string() : fmt::format(" input_gain_power={}", input_gain_power)) +
          (input_gain_max == 0.0 ? std::string() : fmt::format(" input_gain_max={}", input_gain_max));

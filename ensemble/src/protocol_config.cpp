@@ -240,6 +240,8 @@ void read_variants(Table t, ExpertConfig& e) {
   }
   e.input_delays = t.choice<InputDelays>(
       "input_delays", {{"per-synapse", InputDelays::PerSynapse, "reference"}, {"per-source", InputDelays::PerSource}});
+  e.rest_integration = t.choice<RestIntegration>(
+      "rest_integration", {{"stepped", RestIntegration::Stepped, "reference"}, {"closed-form", RestIntegration::ClosedForm}});
   e.query.mode = t.choice<QueryMode>("query_mode", {{"exact", QueryMode::Exact}, {"mean-drive", QueryMode::MeanDrive}});
   e.query.dt_ms = t.number("query_dt_ms", e.query.dt_ms, 0.0, 10.0, true);
   e.query.stimulus_ms = t.number("query_stimulus_ms", e.query.stimulus_ms, 0.0, 1e6, true);

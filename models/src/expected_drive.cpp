@@ -21,6 +21,7 @@ namespace {
 
 class ExpectedDriveProjection final : public ProjectionBase {
  public:
+  bool drives_without_spikes() const override { return true; }
   ExpectedDriveProjection(const ProjectionSite& site, Population<RateSource>& source, const Eigen::MatrixXf& weights)
       : ProjectionBase(site.source, site.target, site.port),
         rates_(source.state()),

@@ -197,6 +197,14 @@ TEST(ProtocolConfig, ReadsTheInputDelays) {
   EXPECT_NE(c.expert.training_hash(), parse(kFull).expert.training_hash());
 }
 
+TEST(ProtocolConfig, ReadsTheRestIntegration) {
+  const ProtocolConfig c = parse(edited(kFull, "theta_at_test = \"mean\"", "rest_integration = \"closed-form\""));
+  EXPECT_EQ(c.expert.rest_integration, RestIntegration::ClosedForm);
+  EXPECT_EQ(parse(kFull).expert.rest_integration, RestIntegration::Stepped);
+  // It shapes training: experts trained with one never load for the other.
+  EXPECT_NE(c.expert.training_hash(), parse(kFull).expert.training_hash());
+}
+
 TEST(ProtocolConfig, ReadsTheFirstSpikeFusionRule) {
   const ProtocolConfig c = parse(edited(kFull, "fusion = \"inverse-activity\"", "fusion = \"first-spike\""));
   EXPECT_EQ(c.fusion, FusionRule::FirstSpike);
@@ -423,6 +431,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "variants.input_gain_max", "expected a value in [1, "},
         Mistake{"theta_at_test = \"mean\"", "input_delays = \"none\"", "variants.input_delays",
                 "is 'none', expected 'per-synapse' (reference) or 'per-source'"},
+        Mistake{"theta_at_test = \"mean\"", "rest_integration = \"skip\"", "variants.rest_integration",
+                "is 'skip', expected 'stepped' (reference) or 'closed-form'"},
         Mistake{"theta_at_test = \"mean\"", "query_mode = \"fast\"", "variants.query_mode",
                 "is 'fast', expected 'exact' or 'mean-drive'"},
         Mistake{"theta_at_test = \"mean\"", "query_dt_ms = 0", "variants.query_dt_ms", "expected a value in (0, 10]"},

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/expert.hpp"
 
@@ -102,6 +104,25 @@ TEST(InitialExpert, DrawsOneDelayPerSynapseOrPerInput) {
   EXPECT_TRUE(ExpertNetwork(config, per_source, Pass::Train).delivers_whole_rows());
   config.input_delays = InputDelays::PerSynapse;
   EXPECT_FALSE(ExpertNetwork(config, per_synapse, Pass::Train).delivers_whole_rows());
+}
+
+TEST(ExpertNetwork, ClosedFormRestsKeepTheStimulusAndItsLearning) {
+  ExpertConfig stepped = small_config(), relaxed = small_config();
+  relaxed.rest_integration = RestIntegration::ClosedForm;
+  std::vector<PlaceImage> images;
+  const PlaceImages references = two_places(images);
+  const ExpertModel initial = initial_expert(stepped, 11, 2, 40, 2);
+  ExpertNetwork a(stepped, initial, Pass::Train), b(relaxed, initial, Pass::Train);
+  // Nothing fires in the quiet part of a rest, so the counts and the weights learned in a
+  // presentation are the same; only the membranes' float rounding over the rest differs.
+  const auto shown_a = a.present(references[0][0], true);
+  const std::vector<std::uint32_t> counts_a(shown_a.begin(), shown_a.end());
+  const auto shown_b = b.present(references[0][0], true);
+  const std::vector<std::uint32_t> counts_b(shown_b.begin(), shown_b.end());
+  EXPECT_GT(std::accumulate(counts_a.begin(), counts_a.end(), 0u), 0u);
+  EXPECT_EQ(counts_b, counts_a);
+  EXPECT_EQ(b.weights(), a.weights());
+  EXPECT_NE(relaxed.training_hash(), stepped.training_hash());
 }
 
 TEST(TrainExpert, RefusesInconsistentInputs) {

@@ -16,6 +16,9 @@ class Monitor {
  public:
   virtual ~Monitor() = default;
   virtual void record(const StepContext& ctx) = 0;
+  // Whether the monitor needs every step recorded even when nothing fires (a state trace): a
+  // partition holding one never relaxes a stretch in closed form.
+  virtual bool samples_every_step() const { return false; }
 };
 
 // Spike count per neuron since the last restart() (a counting window).
@@ -90,6 +93,7 @@ class StateTraceMonitor final : public Monitor {
   void record(const StepContext&) override {
     for (Index i : neurons_) samples_.push_back(population_.read(variable_, i));
   }
+  bool samples_every_step() const override { return true; }
   std::size_t steps_recorded() const { return neurons_.empty() ? 0 : samples_.size() / neurons_.size(); }
   // Value of the n-th recorded neuron after the s-th recorded step.
   double at(std::size_t step, std::size_t n) const { return samples_[step * neurons_.size() + n]; }

@@ -35,4 +35,16 @@ concept NeuronModel =
       { M::read(cstate, std::size_t{}, Index{}) } -> std::convertible_to<double>;
     };
 
+// Optionally, a model can advance a quiet stretch (no input, no spike) in closed form, which
+// Partition::run_relaxed uses for rests. quiet(state, constants, ctx, steps) says whether the next
+// `steps` steps without input leave every neuron silent, with what its input ports still hold
+// too small to matter; relax(state, constants, ctx, steps) then advances them at once.
+template <class M>
+concept RelaxableModel =
+    NeuronModel<M> && requires(typename M::State& state, const typename M::State& cstate,
+                               const typename M::Constants& constants, const StepContext& ctx, Step steps) {
+      { M::quiet(cstate, constants, ctx, steps) } -> std::same_as<bool>;
+      M::relax(state, constants, ctx, steps);
+    };
+
 }  // namespace neuroshard

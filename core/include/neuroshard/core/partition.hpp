@@ -88,6 +88,17 @@ class Partition {
   void run_steps(Step steps);
   void run(double duration_ms) { run_steps(time_.steps(duration_ms)); }
 
+  // Like run_steps, except that once the network is quiet the rest of the steps is advanced in
+  // closed form at once: quiet means no spike for the spike queues' length (none in flight), no
+  // projection that drives without spikes, no monitor that samples every step, and every
+  // population quiet for the remaining steps (RelaxableModel: no input, no neuron able to fire,
+  // conductances negligible). Checked every kQuietCheckSteps steps. The closed form is exact for
+  // the models' update rules in real arithmetic but not bit for bit that of stepping: a named
+  // mode, for rests. Returns the steps advanced in closed form.
+  Step run_steps_relaxed(Step steps);
+  Step run_relaxed(double duration_ms) { return run_steps_relaxed(time_.steps(duration_ms)); }
+  static constexpr Step kQuietCheckSteps = 10;
+
   PopulationBase& population(std::string_view name) const;
   const std::vector<std::unique_ptr<PopulationBase>>& populations() const { return populations_; }
   const std::vector<std::unique_ptr<ProjectionBase>>& projections() const { return projections_; }
@@ -104,12 +115,15 @@ class Partition {
   }
   bool owns(const PopulationBase& population) const;
   void advance();  // one step, in the floating-point mode step() and run_steps() have set
+  bool quiet_for(Step steps) const;
+  void relax(Step steps);
 
   PartitionConfig config_;
   TimeGrid time_;
   Step max_delay_steps_;
   RandomStream rng_;
   Step now_ = 0;
+  Step last_spike_ = -(Step{1} << 62);  // the last step any population fired at
   bool learning_ = false;
   std::vector<std::unique_ptr<PopulationBase>> populations_;
   std::vector<std::unique_ptr<ProjectionBase>> projections_;

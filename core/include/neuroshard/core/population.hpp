@@ -30,6 +30,9 @@ class PopulationBase {
   virtual void integrate(const StepContext& ctx) = 0;
   virtual void threshold(const StepContext& ctx) = 0;  // fills spikes()
   virtual void reset(const StepContext& ctx) = 0;      // resets the neurons in spikes()
+  // Closed-form advance over a quiet stretch (RelaxableModel); a model without it is never quiet.
+  virtual bool quiet(const StepContext& ctx, Step steps) const = 0;
+  virtual void relax(const StepContext& ctx, Step steps) = 0;
 
   // Pointer to the per-neuron input array called `port`; error naming the model's ports otherwise.
   virtual float* input(std::string_view port) = 0;
@@ -89,6 +92,20 @@ class Population final : public PopulationBase {
     M::threshold(state_, constants_, ctx, spikes_);
   }
   void reset(const StepContext& ctx) override { M::reset(state_, constants_, ctx, spikes_); }
+  bool quiet(const StepContext& ctx, Step steps) const override {
+    if constexpr (RelaxableModel<M>)
+      return M::quiet(state_, constants_, ctx, steps);
+    else
+      return false;
+  }
+  void relax(const StepContext& ctx, Step steps) override {
+    if constexpr (RelaxableModel<M>) {
+      M::relax(state_, constants_, ctx, steps);
+      spikes_.clear();
+    } else {
+      fail_parameter("population '{}' ({}): the model cannot relax in closed form", name(), M::name);
+    }
+  }
 
   float* input(std::string_view port) override {
     return M::port(state_, find_name(M::ports, port, "input port", M::name, name()));

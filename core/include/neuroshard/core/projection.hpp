@@ -27,6 +27,9 @@ class ProjectionBase {
   virtual std::size_t synapse_count() const = 0;
   virtual void deliver_pre(const StepContext& ctx) = 0;
   virtual void deliver_post(const StepContext& ctx) {}
+  // Whether the projection adds to its targets at steps when no spike arrives (a rate-based
+  // drive): a partition holding one is never quiet.
+  virtual bool drives_without_spikes() const { return false; }
 
   // Synaptic events delivered so far: one pre-synaptic spike reaching one target neuron.
   std::uint64_t events() const { return events_; }

@@ -35,6 +35,14 @@ enum class InputDelays {
                // each input spike then reaches all neurons at once, delivered as one whole row
 };
 
+// How the rests between presentations are simulated (training and answers alike).
+enum class RestIntegration {
+  Stepped,     // the reference: step by step
+  ClosedForm,  // step by step until the network is quiet (no spike in flight, conductances
+               // negligible, no neuron able to fire), then the rest of it at once in closed form
+               // (Partition::run_relaxed)
+};
+
 // How an expert is simulated while it answers (record and query passes; training is always exact).
 enum class QueryMode {
   Exact,      // the reference: Poisson input spikes through delayed synapses, dt and schedule of training
@@ -68,6 +76,7 @@ struct ExpertConfig {
   double stimulus_ms = 350;
   double rest_ms = 150;
   double initial_rest_ms = 500;
+  RestIntegration rest_integration = RestIntegration::Stepped;
   double intensity = 4.0;  // rate = pixel / intensity Hz
   // Per-input gain, rate = pixel / intensity x gain. The rule is part of the training hash; its
   // values are a function of the protocol's data, set by the pipeline before anything is shown
@@ -103,5 +112,6 @@ std::string_view to_string(ThetaAtTest value);
 std::string_view to_string(InputGain value);
 std::string_view to_string(QueryMode value);
 std::string_view to_string(InputDelays value);
+std::string_view to_string(RestIntegration value);
 
 }  // namespace neuroshard::ensemble

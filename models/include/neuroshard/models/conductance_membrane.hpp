@@ -3,9 +3,13 @@
 //   tau_m dv/dt = (E_rest - v) + g_e (E_exc - v) + g_i (E_inh - v),  dg/dt = -g / tau_g,
 // v frozen while refractory. Written as one flat loop over structure-of-arrays so that it
 // auto-vectorises.
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "neuroshard/core/time.hpp"
 
 namespace neuroshard::models {
 
@@ -33,6 +37,49 @@ inline void integrate_conductance_membrane(const ConductanceMembraneConstants& c
     ge[i] *= c.ge_decay;
     gi[i] *= c.gi_decay;
   }
+}
+
+// Closed-form relaxation over a quiet stretch (no input; for Partition::run_relaxed). A conductance
+// is negligible below kQuietConductance: what one of that size still adds to v before it has
+// decayed, g x tau_g / tau_m x |E - v|, is under a fifth of a float's resolution of a membrane
+// potential of tens of millivolts for the reference's time constants.
+inline constexpr float kQuietConductance = 1e-7f;
+
+inline bool conductances_quiet(std::size_t n, const float* __restrict ge, const float* __restrict gi) {
+  bool quiet = true;
+  for (std::size_t i = 0; i < n; ++i) quiet &= (std::fabs(ge[i]) <= kQuietConductance) & (std::fabs(gi[i]) <= kQuietConductance);
+  return quiet;
+}
+
+// `steps` steps of integrate_conductance_membrane with the conductances taken as zero: the forward
+// Euler recurrence v <- v + (E_rest - v) dt / tau_m solved in closed form, v = E_rest + (v -
+// E_rest)(1 - dt / tau_m)^m, m counting the steps after the refractory freeze; the refractory
+// counters and the conductances advance as stepping would advance them.
+inline void relax_conductance_membrane(const ConductanceMembraneConstants& c, std::size_t n, float* __restrict v,
+                                       float* __restrict ge, float* __restrict gi,
+                                       std::int32_t* __restrict refractory_left, Step steps) {
+  const double keep = 1.0 - static_cast<double>(c.dt_over_tau_m);
+  const double keep_all = std::pow(keep, static_cast<double>(steps));
+  const auto ge_factor = static_cast<float>(std::pow(static_cast<double>(c.ge_decay), static_cast<double>(steps)));
+  const auto gi_factor = static_cast<float>(std::pow(static_cast<double>(c.gi_decay), static_cast<double>(steps)));
+  for (std::size_t i = 0; i < n; ++i) {
+    // A neuron with `left` refractory steps stays frozen for the first left - 1 of them.
+    const Step left = refractory_left[i];
+    const Step frozen = std::min(std::max<Step>(left - 1, 0), steps);
+    const double factor = frozen == 0 ? keep_all : std::pow(keep, static_cast<double>(steps - frozen));
+    v[i] = static_cast<float>(c.e_rest + (static_cast<double>(v[i]) - c.e_rest) * factor);
+    refractory_left[i] = static_cast<std::int32_t>(std::max<Step>(left - steps, 0));
+    ge[i] *= ge_factor;
+    gi[i] *= gi_factor;
+  }
+}
+
+// Whether a neuron relaxing towards E_rest stays below `threshold` (v moves monotonically from
+// where it is to E_rest, so its highest value is the larger of the two), with a margin for the
+// closed form's rounding.
+inline bool stays_below(float v, float e_rest, float threshold) {
+  constexpr float kMarginMv = 1e-3f;
+  return std::max(v, e_rest) + kMarginMv < threshold;
 }
 
 }  // namespace neuroshard::models

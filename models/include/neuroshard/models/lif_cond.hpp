@@ -1,6 +1,7 @@
 #pragma once
 // Plain conductance-based LIF (the reference's inhibitory population): fixed threshold,
 // reset, refractory period that freezes v.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -71,12 +72,21 @@ struct LifCond {
     }
   }
 
+  static bool quiet(const State& s, const Constants& c, const StepContext&, Step) {
+    if (!conductances_quiet(s.v.size(), s.ge.data(), s.gi.data())) return false;
+    return std::all_of(s.v.begin(), s.v.end(), [&](float v) { return stays_below(v, c.membrane.e_rest, c.v_thresh); });
+  }
+  static void relax(State& s, const Constants& c, const StepContext&, Step steps) {
+    relax_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
+                               steps);
+  }
+
   static float* port(State& s, std::size_t port) { return port == 0 ? s.ge.data() : s.gi.data(); }
   static double read(const State& s, std::size_t variable, Index i) {
     return variable == 0 ? s.v[i] : variable == 1 ? s.ge[i] : s.gi[i];
   }
 };
 
-static_assert(NeuronModel<LifCond>);
+static_assert(RelaxableModel<LifCond>);
 
 }  // namespace neuroshard::models

@@ -3,6 +3,7 @@
 // (v > v_thresh + theta - theta_offset), a timer that must exceed timer_threshold since the last
 // spike, and a refractory period that freezes v. Theta grows by theta_plus per spike and decays
 // with tau_theta while learning; it is frozen otherwise.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -116,6 +117,27 @@ struct LifCondAdaptive {
     }
   }
 
+  // Quiet when no neuron can reach its threshold as it relaxes, whatever its timer: theta only
+  // decays while relaxing, so the threshold at the end of the stretch is its lowest.
+  static bool quiet(const State& s, const Constants& c, const StepContext& ctx, Step steps) {
+    if (!conductances_quiet(s.v.size(), s.ge.data(), s.gi.data())) return false;
+    const auto gain = static_cast<float>(ctx.learning ? s.theta_gain * std::pow(c.theta_decay, static_cast<double>(steps))
+                                                      : s.theta_gain);
+    for (std::size_t i = 0; i < s.v.size(); ++i)
+      if (!stays_below(s.v[i], c.membrane.e_rest, s.theta_scaled[i] * gain + c.threshold_base)) return false;
+    return true;
+  }
+  static void relax(State& s, const Constants& c, const StepContext& ctx, Step steps) {
+    relax_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
+                               steps);
+    for (auto& since : s.since_spike)
+      since = static_cast<std::int32_t>(std::min<Step>(Step{since} + steps, std::max<std::int32_t>(since, 1 << 30)));
+    if (ctx.learning) {
+      s.theta_gain *= std::pow(c.theta_decay, static_cast<double>(steps));
+      if (s.theta_gain < 0.5) fold_theta_gain(s);
+    }
+  }
+
   static float* port(State& s, std::size_t port) { return port == 0 ? s.ge.data() : s.gi.data(); }
 
   static double read(const State& s, std::size_t variable, Index i) {
@@ -135,6 +157,6 @@ struct LifCondAdaptive {
   }
 };
 
-static_assert(NeuronModel<LifCondAdaptive>);
+static_assert(RelaxableModel<LifCondAdaptive>);
 
 }  // namespace neuroshard::models

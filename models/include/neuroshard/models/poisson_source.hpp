@@ -91,6 +91,20 @@ struct PoissonSource {
   }
 
   static void reset(State&, const Constants&, const StepContext&, std::span<const Index>) {}
+
+  // Quiet while every rate is zero: no spike is then due (the last change of rates, which set
+  // them to zero, cleared or will clear every pending one).
+  static bool quiet(const State& s, const Constants&, const StepContext&, Step) {
+    return std::all_of(s.rate_hz.begin(), s.rate_hz.end(), [](float r) { return r == 0.f; });
+  }
+  static void relax(State& s, const Constants&, const StepContext&, Step) {
+    if (!s.redraw) return;
+    std::fill(s.due_first.begin(), s.due_first.end(), kNone);
+    s.due_next.assign(s.rate_hz.size(), kNone);
+    s.later = {};
+    s.redraw = false;
+  }
+
   static float* port(State&, std::size_t) { return nullptr; }
   static double read(const State& s, std::size_t, Index i) { return s.rate_hz[i]; }
 
@@ -112,6 +126,6 @@ struct PoissonSource {
   }
 };
 
-static_assert(NeuronModel<PoissonSource>);
+static_assert(RelaxableModel<PoissonSource>);
 
 }  // namespace neuroshard::models
