@@ -12,9 +12,10 @@ namespace {
 
 // Presents `images` in turn, one per iteration (a single image: the same one every time).
 void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images,
-             bool per_source_delays = false, double dt_ms = 0.1) {
+             const neuroshard::bench::ReferenceExpertOptions& options = {}) {
   using namespace neuroshard;
-  bench::ReferenceExpert expert({.per_source_delays = per_source_delays, .dt_ms = dt_ms});
+  const double dt_ms = options.dt_ms;
+  bench::ReferenceExpert expert(options);
   for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
   std::uint64_t spikes = 0;
@@ -45,17 +46,41 @@ void BM_TrainBlock(benchmark::State& state) { present(state, true, neuroshard::b
 
 // The named per-source-delay variant: one delay per input, each spike delivered as a whole row.
 void BM_TrainBlockPerSourceDelays(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), true);
+  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true});
 }
 void BM_TestPresentationPerSourceDelays(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, true);
+  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true});
 }
 // The same variant on a 0.25 ms step (configs/variants/nordland-sw-per-source-delays-step-0.25.toml).
 void BM_TrainBlockPerSourceDelaysStep025(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), true, 0.25);
+  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true, .dt_ms = 0.25});
 }
 void BM_TestPresentationPerSourceDelaysStep025(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, true, 0.25);
+  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true, .dt_ms = 0.25});
+}
+
+// Closed-form rests (Partition::run_relaxed), on the reference network and on the per-source variant.
+void BM_TrainBlockClosedFormRest(benchmark::State& state) {
+  present(state, true, neuroshard::bench::block_rates(), {.closed_form_rest = true});
+}
+void BM_TestPresentationClosedFormRest(benchmark::State& state) {
+  present(state, false, {neuroshard::bench::nordland_rates()}, {.closed_form_rest = true});
+}
+void BM_TrainBlockPerSourceDelaysClosedFormRest(benchmark::State& state) {
+  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true, .closed_form_rest = true});
+}
+void BM_TestPresentationPerSourceDelaysClosedFormRest(benchmark::State& state) {
+  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true, .closed_form_rest = true});
+}
+// All three: per-source delays, the 0.25 ms step and closed-form rests
+// (configs/variants/nordland-sw-per-source-delays-step-0.25-closed-form-rests.toml).
+void BM_TrainBlockPerSourceDelaysStep025ClosedFormRest(benchmark::State& state) {
+  present(state, true, neuroshard::bench::block_rates(),
+          {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true});
+}
+void BM_TestPresentationPerSourceDelaysStep025ClosedFormRest(benchmark::State& state) {
+  present(state, false, {neuroshard::bench::nordland_rates()},
+          {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true});
 }
 
 BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -65,6 +90,12 @@ BENCHMARK(BM_TrainBlockPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(
 BENCHMARK(BM_TestPresentationPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TrainBlockPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(4.0);
 BENCHMARK(BM_TestPresentationPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainBlockClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TestPresentationClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainBlockPerSourceDelaysClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TestPresentationPerSourceDelaysClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrainBlockPerSourceDelaysStep025ClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(BM_TestPresentationPerSourceDelaysStep025ClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 

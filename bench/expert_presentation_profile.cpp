@@ -21,15 +21,19 @@
 int main(int argc, char** argv) {
   std::string mode = argc > 1 ? argv[1] : "";
   // The -per-source forms: one input delay per input, delivered as whole rows.
+  // The -relaxed forms: the rests in closed form once quiet (Partition::run_relaxed).
+  const bool relaxed = mode.ends_with("-relaxed");
+  if (relaxed) mode.resize(mode.size() - std::string("-relaxed").size());
   const bool per_source = mode.ends_with("-per-source");
   if (per_source) mode.resize(mode.size() - std::string("-per-source").size());
   if (mode != "train" && mode != "test" && mode != "block") {
-    std::fprintf(stderr, "usage: %s train|test|block[-per-source] [presentations = 3] [dt_ms = 0.1]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s train|test|block[-per-source][-relaxed] [presentations = 3] [dt_ms = 0.1]\n", argv[0]);
     return 2;
   }
   const int count = argc > 2 ? std::atoi(argv[2]) : 3;
   const double dt_ms = argc > 3 ? std::atof(argv[3]) : 0.1;
-  neuroshard::bench::ReferenceExpert expert({.per_source_delays = per_source, .dt_ms = dt_ms});
+  neuroshard::bench::ReferenceExpert expert(
+      {.per_source_delays = per_source, .dt_ms = dt_ms, .closed_form_rest = relaxed});
   // block: training on the 25 images of one block in turn; train / test: one image again and again.
   const auto images = mode == "block" ? neuroshard::bench::block_rates()
                                       : std::vector<std::vector<float>>{neuroshard::bench::nordland_rates()};

@@ -38,9 +38,13 @@ struct ReferenceExpertOptions {
   // As the place-recognition experts run (PartitionConfig::flush_subnormals).
   bool flush_subnormals = true;
   double dt_ms = 0.1;
+  // The rest after each image advanced in closed form once the network is quiet
+  // (Partition::run_relaxed, variants.rest_integration = "closed-form").
+  bool closed_form_rest = false;
 };
 
 struct ReferenceExpert {
+  bool closed_form_rest;
   Partition partition;
   Population<models::PoissonSource>& input;
   Population<models::LifCondAdaptive>& exc;
@@ -49,7 +53,8 @@ struct ReferenceExpert {
   SpikeCountMonitor& counts;
 
   explicit ReferenceExpert(const ReferenceExpertOptions& o = {})
-      : partition({.dt_ms = o.dt_ms, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
+      : closed_form_rest(o.closed_form_rest),
+        partition({.dt_ms = o.dt_ms, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
         input(partition.add_population<models::PoissonSource>("input", 784)),
         exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
         inh(partition.add_population<models::LifCond>("inh", 400)),
@@ -78,7 +83,10 @@ struct ReferenceExpert {
     input.state().set_rates(rates);
     partition.run(350);
     input.state().set_all(0.f);
-    partition.run(150);
+    if (closed_form_rest)
+      partition.run_relaxed(150);
+    else
+      partition.run(150);
   }
 };
 
