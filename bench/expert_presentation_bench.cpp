@@ -1,5 +1,6 @@
 // One reference expert presented one real Nordland image (350 ms image + 150 ms rest, dt 0.1 ms)
-// on one core, with STDP on (training) and off (test), and trained on a block of 25 images. A
+// on one core, with STDP on (training) and off (test), and trained on a block of 25 images; the
+// same for the named speed variants of the network (the table kCases). A
 // synaptic event is one input spike reaching one excitatory neuron (the 784 x 400 plastic
 // projection); the recurrent E->I and I->E deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
@@ -36,67 +37,56 @@ void present(benchmark::State& state, bool learning, const std::vector<std::vect
       benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   const double steps = std::round(500.0 / dt_ms);
   state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * steps * n, benchmark::Counter::kIsRate);
+  if (options.closed_form_rest) state.counters["rest_steps_relaxed"] = expert.rest_steps_relaxed();
 }
 
-void BM_TrainPresentation(benchmark::State& state) { present(state, true, {neuroshard::bench::nordland_rates()}); }
-void BM_TestPresentation(benchmark::State& state) { present(state, false, {neuroshard::bench::nordland_rates()}); }
-// Training as an expert sees it: the block's 25 places in order, epoch after epoch (fewer spikes
-// per presentation than one image shown again and again, whose winners keep winning).
-void BM_TrainBlock(benchmark::State& state) { present(state, true, neuroshard::bench::block_rates()); }
+// One benchmark: a name, learning or not, the images shown in turn, and the expert's network.
+struct Case {
+  const char* name;
+  bool learning;
+  bool block;  // the 25 places of a training block in turn (else one image again and again)
+  neuroshard::bench::ReferenceExpertOptions options;
+  double min_time_s;
+};
 
-// The named per-source-delay variant: one delay per input, each spike delivered as a whole row.
-void BM_TrainBlockPerSourceDelays(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true});
-}
-void BM_TestPresentationPerSourceDelays(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true});
-}
-// The same variant on a 0.25 ms step (configs/variants/nordland-sw-per-source-delays-step-0.25.toml).
-void BM_TrainBlockPerSourceDelaysStep025(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true, .dt_ms = 0.25});
-}
-void BM_TestPresentationPerSourceDelaysStep025(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true, .dt_ms = 0.25});
-}
-
-// Closed-form rests (Partition::run_relaxed), on the reference network and on the per-source variant.
-void BM_TrainBlockClosedFormRest(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), {.closed_form_rest = true});
-}
-void BM_TestPresentationClosedFormRest(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, {.closed_form_rest = true});
-}
-void BM_TrainBlockPerSourceDelaysClosedFormRest(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(), {.per_source_delays = true, .closed_form_rest = true});
-}
-void BM_TestPresentationPerSourceDelaysClosedFormRest(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()}, {.per_source_delays = true, .closed_form_rest = true});
-}
-// All three: per-source delays, the 0.25 ms step and closed-form rests
+// Training as an expert sees it is the block: fewer spikes per presentation than one image shown
+// again and again, whose winners keep winning. Beside the reference network: the named variants
+// one input delay per input (whole rows), a 0.25 ms step
+// (configs/variants/nordland-sw-per-source-delays-step-0.25.toml), closed-form rests
+// (Partition::run_relaxed), and all three together
 // (configs/variants/nordland-sw-per-source-delays-step-0.25-closed-form-rests.toml).
-void BM_TrainBlockPerSourceDelaysStep025ClosedFormRest(benchmark::State& state) {
-  present(state, true, neuroshard::bench::block_rates(),
-          {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true});
-}
-void BM_TestPresentationPerSourceDelaysStep025ClosedFormRest(benchmark::State& state) {
-  present(state, false, {neuroshard::bench::nordland_rates()},
-          {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true});
-}
-
-BENCHMARK(BM_TrainPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TestPresentation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrainBlock)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TrainBlockPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TestPresentationPerSourceDelays)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrainBlockPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TestPresentationPerSourceDelaysStep025)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrainBlockClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TestPresentationClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrainBlockPerSourceDelaysClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TestPresentationPerSourceDelaysClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrainBlockPerSourceDelaysStep025ClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_TestPresentationPerSourceDelaysStep025ClosedFormRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+const Case kCases[] = {
+    {"BM_TrainPresentation", true, false, {}, 2.0},
+    {"BM_TestPresentation", false, false, {}, 2.0},
+    {"BM_TrainBlock", true, true, {}, 4.0},
+    {"BM_TrainBlockPerSourceDelays", true, true, {.per_source_delays = true}, 4.0},
+    {"BM_TestPresentationPerSourceDelays", false, false, {.per_source_delays = true}, 2.0},
+    {"BM_TrainBlockPerSourceDelaysStep025", true, true, {.per_source_delays = true, .dt_ms = 0.25}, 4.0},
+    {"BM_TestPresentationPerSourceDelaysStep025", false, false, {.per_source_delays = true, .dt_ms = 0.25}, 2.0},
+    {"BM_TrainBlockClosedFormRest", true, true, {.closed_form_rest = true}, 4.0},
+    {"BM_TestPresentationClosedFormRest", false, false, {.closed_form_rest = true}, 2.0},
+    {"BM_TrainBlockPerSourceDelaysClosedFormRest", true, true, {.per_source_delays = true, .closed_form_rest = true},
+     4.0},
+    {"BM_TestPresentationPerSourceDelaysClosedFormRest", false, false,
+     {.per_source_delays = true, .closed_form_rest = true}, 2.0},
+    {"BM_TrainBlockPerSourceDelaysStep025ClosedFormRest", true, true,
+     {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true}, 4.0},
+    {"BM_TestPresentationPerSourceDelaysStep025ClosedFormRest", false, false,
+     {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true}, 2.0},
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (const Case& c : kCases)
+    benchmark::RegisterBenchmark(c.name, [&c](benchmark::State& state) {
+      present(state, c.learning,
+              c.block ? neuroshard::bench::block_rates()
+                      : std::vector<std::vector<float>>{neuroshard::bench::nordland_rates()},
+              c.options);
+    })->Unit(benchmark::kMillisecond)->MinTime(c.min_time_s);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   const bool per_source = mode.ends_with("-per-source");
   if (per_source) mode.resize(mode.size() - std::string("-per-source").size());
   if (mode != "train" && mode != "test" && mode != "block") {
-    std::fprintf(stderr, "usage: %s train|test|block[-per-source][-relaxed] [presentations = 3] [dt_ms = 0.1]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s train|test|block[-per-source][-relaxed] [presentations = 3] [dt_ms = 0.1]\n",
+                 argv[0]);
     return 2;
   }
   const int count = argc > 2 ? std::atoi(argv[2]) : 3;
@@ -44,4 +45,5 @@ int main(int argc, char** argv) {
   CALLGRIND_TOGGLE_COLLECT;
   std::printf("%s: %d presentations, %.0f input events each\n", mode.c_str(), count,
               double(expert.plastic.events() - events0) / count);
+  if (relaxed) std::printf("%.0f of each rest's steps advanced in closed form\n", expert.rest_steps_relaxed());
 }

@@ -83,11 +83,20 @@ struct ReferenceExpert {
     input.state().set_rates(rates);
     partition.run(350);
     input.state().set_all(0.f);
-    if (closed_form_rest)
-      partition.run_relaxed(150);
-    else
+    if (closed_form_rest) {
+      relaxed_steps_ += partition.run_relaxed(150);
+      ++rests_;
+    } else {
       partition.run(150);
+    }
   }
+
+  // Closed-form rests: the mean number of a rest's steps advanced in closed form.
+  double rest_steps_relaxed() const { return rests_ == 0 ? 0.0 : static_cast<double>(relaxed_steps_) / rests_; }
+
+ private:
+  Step relaxed_steps_ = 0;
+  int rests_ = 0;
 };
 
 }  // namespace neuroshard::bench

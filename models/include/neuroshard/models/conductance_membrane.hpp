@@ -47,7 +47,8 @@ inline constexpr float kQuietConductance = 1e-7f;
 
 inline bool conductances_quiet(std::size_t n, const float* __restrict ge, const float* __restrict gi) {
   bool quiet = true;
-  for (std::size_t i = 0; i < n; ++i) quiet &= (std::fabs(ge[i]) <= kQuietConductance) & (std::fabs(gi[i]) <= kQuietConductance);
+  for (std::size_t i = 0; i < n; ++i)
+    quiet &= (std::fabs(ge[i]) <= kQuietConductance) & (std::fabs(gi[i]) <= kQuietConductance);
   return quiet;
 }
 

@@ -86,7 +86,7 @@ struct LifCondAdaptive {
     const std::size_t n = s.v.size();
     integrate_conductance_membrane(c.membrane, n, s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data());
     std::int32_t* __restrict since = s.since_spike.data();
-    for (std::size_t i = 0; i < n; ++i) since[i] += since[i] < (1 << 30) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) since[i] += since[i] < kSinceCap ? 1 : 0;
     if (ctx.learning) {
       s.theta_gain *= c.theta_decay;
       if (s.theta_gain < 0.5) fold_theta_gain(s);
@@ -121,8 +121,8 @@ struct LifCondAdaptive {
   // decays while relaxing, so the threshold at the end of the stretch is its lowest.
   static bool quiet(const State& s, const Constants& c, const StepContext& ctx, Step steps) {
     if (!conductances_quiet(s.v.size(), s.ge.data(), s.gi.data())) return false;
-    const auto gain = static_cast<float>(ctx.learning ? s.theta_gain * std::pow(c.theta_decay, static_cast<double>(steps))
-                                                      : s.theta_gain);
+    const double decay = ctx.learning ? std::pow(c.theta_decay, static_cast<double>(steps)) : 1.0;
+    const auto gain = static_cast<float>(s.theta_gain * decay);
     for (std::size_t i = 0; i < s.v.size(); ++i)
       if (!stays_below(s.v[i], c.membrane.e_rest, s.theta_scaled[i] * gain + c.threshold_base)) return false;
     return true;
@@ -130,8 +130,7 @@ struct LifCondAdaptive {
   static void relax(State& s, const Constants& c, const StepContext& ctx, Step steps) {
     relax_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
                                steps);
-    for (auto& since : s.since_spike)
-      since = static_cast<std::int32_t>(std::min<Step>(Step{since} + steps, std::max<std::int32_t>(since, 1 << 30)));
+    for (auto& since : s.since_spike) since = static_cast<std::int32_t>(std::min<Step>(Step{since} + steps, kSinceCap));
     if (ctx.learning) {
       s.theta_gain *= std::pow(c.theta_decay, static_cast<double>(steps));
       if (s.theta_gain < 0.5) fold_theta_gain(s);
@@ -151,6 +150,8 @@ struct LifCondAdaptive {
   }
 
  private:
+  static constexpr std::int32_t kSinceCap = 1 << 30;  // steps since the last spike stop counting here
+
   static void fold_theta_gain(State& s) {
     for (float& t : s.theta_scaled) t = static_cast<float>(t * s.theta_gain);
     s.theta_gain = 1.0;

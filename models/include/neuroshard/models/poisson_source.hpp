@@ -71,11 +71,8 @@ struct PoissonSource {
   // are drawn, so the random stream is consumed the same way whatever the bookkeeping).
   static void threshold(State& s, const Constants& c, const StepContext& ctx, std::vector<Index>& spikes) {
     if (s.redraw) {
-      std::fill(s.due_first.begin(), s.due_first.end(), kNone);
-      s.due_next.assign(s.rate_hz.size(), kNone);
-      s.later = {};
+      clear_pending(s);
       for (Index i = 0; i < s.rate_hz.size(); ++i) schedule(s, c, ctx, i, ctx.step);
-      s.redraw = false;
     }
     while (!s.later.empty() && s.later.top().first < ctx.step + static_cast<Step>(kHorizon)) {
       const auto [step, i] = s.later.top();
@@ -98,17 +95,20 @@ struct PoissonSource {
     return std::all_of(s.rate_hz.begin(), s.rate_hz.end(), [](float r) { return r == 0.f; });
   }
   static void relax(State& s, const Constants&, const StepContext&, Step) {
-    if (!s.redraw) return;
-    std::fill(s.due_first.begin(), s.due_first.end(), kNone);
-    s.due_next.assign(s.rate_hz.size(), kNone);
-    s.later = {};
-    s.redraw = false;
+    if (s.redraw) clear_pending(s);  // the redraw at zero rates would schedule nothing
   }
 
   static float* port(State&, std::size_t) { return nullptr; }
   static double read(const State& s, std::size_t, Index i) { return s.rate_hz[i]; }
 
  private:
+  // Forgets every pending spike, as a change of rates requires before the gaps are redrawn.
+  static void clear_pending(State& s) {
+    std::fill(s.due_first.begin(), s.due_first.end(), kNone);
+    s.due_next.assign(s.rate_hz.size(), kNone);
+    s.later = {};
+    s.redraw = false;
+  }
   static void schedule(State& s, const Constants& c, const StepContext& ctx, Index i, Step from) {
     const double p = s.rate_hz[i] * c.dt_s;
     if (!(p > 0.0)) return;
