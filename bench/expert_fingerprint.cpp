@@ -5,7 +5,8 @@
 //
 // The schedule trains, tests, and also switches learning on and off in the middle of an image,
 // while spikes are in flight; a second expert (another seed, the depressing pre-synaptic term)
-// trains and tests once more. Usage: expert_fingerprint [--ieee] [training presentations = 4]
+// trains and tests once more. Usage: expert_fingerprint [--ieee] [--per-source] [training presentations = 4]
+// (--per-source: the named variant with one input delay per input, delivered as whole rows).
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -105,13 +106,23 @@ int main(int argc, char** argv) {
   // --ieee: subnormal floats kept (PartitionConfig::flush_subnormals off). The lines of spikes,
   // weights, traces, theta and v must be those of the default run; only the conductances' may
   // differ, in their subnormal tails.
-  const bool ieee = argc > 1 && std::string_view(argv[1]) == "--ieee";
-  if (ieee) --argc, ++argv;
+  bool ieee = false, per_source = false;
+  for (; argc > 1 && std::string_view(argv[1]).starts_with("--"); --argc, ++argv) {
+    const std::string_view flag = argv[1];
+    if (flag == "--ieee") {
+      ieee = true;
+    } else if (flag == "--per-source") {
+      per_source = true;
+    } else {
+      std::fprintf(stderr, "expert_fingerprint: unknown option %s (expected --ieee or --per-source)\n", argv[1]);
+      return 2;
+    }
+  }
   const int training = argc > 1 ? std::atoi(argv[1]) : 4;
   const auto summer = bench::nordland_rates("images-05000.png");
   const auto other = bench::nordland_rates("images-05100.png");
 
-  bench::ReferenceExpert expert({.flush_subnormals = !ieee});
+  bench::ReferenceExpert expert({.per_source_delays = per_source, .flush_subnormals = !ieee});
   Observed observed{expert};
   for (int i = 0; i < training; ++i) expert.present(i % 2 ? other : summer, true);
   observed.report_spikes("training");
@@ -143,7 +154,8 @@ int main(int argc, char** argv) {
 
   // Another seed and the original (depressing) pre-synaptic term of Diehl & Cook.
   bench::ReferenceExpert depressing(
-      {.seed = 2, .stdp = {.pre_sign = models::PreTermSign::Depress}, .flush_subnormals = !ieee});
+      {.seed = 2, .stdp = {.pre_sign = models::PreTermSign::Depress}, .per_source_delays = per_source,
+       .flush_subnormals = !ieee});
   Observed observed_depressing{depressing};
   depressing.present(other, true);
   depressing.present(summer, true);

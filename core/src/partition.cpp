@@ -50,14 +50,17 @@ StateTraceMonitor& Partition::monitor_state(const PopulationBase& population, st
 }
 
 // step() and run_steps() set the thread's floating-point mode for the steps they run.
+// Each ends by settling the projections, so that what is read between runs is current.
 void Partition::step() {
   const detail::FlushSubnormals mode(config_.flush_subnormals);
   advance();
+  settle();
 }
 
 void Partition::run_steps(Step steps) {
   const detail::FlushSubnormals mode(config_.flush_subnormals);
   for (Step s = 0; s < steps; ++s) advance();
+  settle();
 }
 
 Step Partition::run_steps_relaxed(Step steps) {
@@ -67,11 +70,17 @@ Step Partition::run_steps_relaxed(Step steps) {
     if (quiet_for(end - now_)) {
       const Step relaxed = end - now_;
       relax(relaxed);
+      settle();
       return relaxed;
     }
     for (const Step stop = std::min(end, now_ + kQuietCheckSteps); now_ < stop;) advance();
   }
+  settle();
   return 0;
+}
+
+void Partition::settle() {
+  for (auto& j : projections_) j->settle();
 }
 
 bool Partition::quiet_for(Step steps) const {

@@ -151,6 +151,24 @@ TEST_P(TraceStdpBothSigns, SameStepPreAndPostRunsThePrePathwayFirst) {
   EXPECT_GT(std::abs(r.weight - post_first), 100 * kWeightTolerance);
 }
 
+TEST_P(TraceStdpBothSigns, SameStepPostCountsBeforeTheNextArrival) {
+  const auto p = rule();
+  // post 100, pre and post at 200, pre 250: the post term of 200 is in the weight that 250
+  // delivers and changes (the whole-row path defers it to that arrival), then post 330.
+  const PairRun r = run_pair({200, 250}, {100, 200, 330}, 0.5f, p, 400);
+  const double s = sign();
+  double expected = 0.5;
+  expected += s * p.nu_pre * decay(200 - 100, p.tau_post1_ms);                                  // pre 200
+  expected += p.nu_post * decay(200 - 100, p.tau_post2_ms) * 1.0;                               // post 200
+  const double delivered_at_250 = expected;
+  expected += s * p.nu_pre * decay(250 - 200, p.tau_post1_ms);                                  // pre 250
+  expected += p.nu_post * decay(330 - 200, p.tau_post2_ms) * decay(330 - 250, p.tau_pre_ms);   // post 330
+  EXPECT_NEAR(r.weight, expected, kWeightTolerance);
+  // The post neuron's ge accumulates what arrives: w0 at 200, then the weight of 250.
+  ASSERT_GT(r.ge.size(), 251u);
+  EXPECT_NEAR(r.ge[250] - r.ge[249], delivered_at_250, kWeightTolerance);
+}
+
 TEST_P(TraceStdpBothSigns, ArrivalIsEmissionPlusDelay) {
   const auto p = rule();
   const double delay_ms = 2.5;  // 25 steps

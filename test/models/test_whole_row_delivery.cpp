@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "../support/float_bits.hpp"
@@ -36,38 +38,48 @@ struct Delivered : test_support::SmallExpert {
     plastic.set_whole_row_delivery(whole_rows);
   }
 
-  // Presentations of 60 ms with learning toggled at fixed steps inside them, then 20 ms of rest.
-  void run() {
+  // Presentations of 60 ms with learning toggled at fixed steps inside them, then 20 ms of rest,
+  // stepped one step per call or run from one toggle to the next (the whole-row path defers its
+  // post-synaptic updates over a run and settles them at its end).
+  void run(bool step_by_step) {
     std::vector<float> rates(kInputs);
     for (Index i = 0; i < kInputs; ++i) rates[i] = 40.f + float(i % 9) * 6.f;
-    const std::vector<Step> toggles{7, 13, 14, 150, 333, 334, 335, 520};
+    const std::vector<Step> toggles{7, 13, 14, 150, 333, 334, 335, 520, 600, 800};  // 600: input off
     for (int presentation = 0; presentation < 4; ++presentation) {
       normalise_incoming(plastic.matrix(), 40.0);
       input.state().set_rates(rates);
       bool learning = presentation != 2;  // one presentation starts with learning off
-      for (Step s = 0; s < 800; ++s) {
-        for (Step t : toggles)
-          if (t == s) learning = !learning;
+      Step s = 0;
+      for (Step toggle : toggles) {
         partition.set_learning(learning);
-        if (s == 600) input.state().set_all(0.f);
-        partition.step();
+        if (step_by_step)
+          for (; s < toggle; ++s) partition.step();
+        else
+          partition.run_steps(toggle - std::exchange(s, toggle));
+        if (toggle == 600)
+          input.state().set_all(0.f);
+        else
+          learning = !learning;
       }
       std::rotate(rates.begin(), rates.begin() + 5, rates.end());
     }
   }
 };
 
-class WholeRowDelivery : public ::testing::TestWithParam<PreTermSign> {};
+class WholeRowDelivery : public ::testing::TestWithParam<std::tuple<PreTermSign, bool>> {};
 
 TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
+  const auto [sign, step_by_step] = GetParam();
   const Dense connectivity = test_support::small_expert_input(11, 3, true);
-  Delivered rows(connectivity, GetParam(), true), synapses(connectivity, GetParam(), false);
+  Delivered rows(connectivity, sign, true), synapses(connectivity, sign, false);
   ASSERT_TRUE(rows.plastic.delivers_whole_rows());
   ASSERT_FALSE(synapses.plastic.delivers_whole_rows());
   SynapseMatrix untrained = rows.plastic.matrix();
   normalise_incoming(untrained, 40.0);
-  rows.run();
-  synapses.run();
+  rows.run(step_by_step);
+  synapses.run(step_by_step);
+  EXPECT_TRUE(rows.plastic.rule().defers_post_to_rows());
+  EXPECT_FALSE(synapses.plastic.rule().defers_post_to_rows());
 
   ASSERT_EQ(rows.input_spikes.events(), synapses.input_spikes.events());
   ASSERT_GT(rows.exc_spikes.events().size(), 50u) << "the test needs post-synaptic spikes for STDP";
@@ -89,7 +101,9 @@ TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
   EXPECT_GT(largest_change, 1e-3f);
 }
 
-INSTANTIATE_TEST_SUITE_P(PreTerm, WholeRowDelivery, ::testing::Values(PreTermSign::Potentiate, PreTermSign::Depress));
+INSTANTIATE_TEST_SUITE_P(PreTermAndRuns, WholeRowDelivery,
+                         ::testing::Combine(::testing::Values(PreTermSign::Potentiate, PreTermSign::Depress),
+                                            ::testing::Bool()));
 
 TEST(WholeRowDelivery, IsChosenOnlyForRowsOfEveryTargetWithOneDelay) {
   Partition p({.dt_ms = kDt});

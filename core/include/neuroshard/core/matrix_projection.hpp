@@ -29,6 +29,18 @@ concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& 
   rule.on_post(m, j, ctx.step);
 };
 
+// Optionally, a rule can defer its post-synaptic updates to whole rows (dense rows, one delay per
+// source): instead of walking a column of the matrix at each target spike, it applies what a row
+// has not seen when the row next arrives (on_row_arrival, in place of on_arrival), and everything
+// at settle(), which the partition calls at the end of every run. Weights are then current
+// between runs and at every arrival, which is where they are read.
+template <class R>
+concept RowDeferringRule = PlasticityRule<R> && requires(R& rule, SynapseMatrix& m, Index s, std::size_t g, Step t) {
+  rule.defer_post_to_rows(m);
+  rule.on_row_arrival(m, s, g, t);
+  rule.settle(m);
+};
+
 // The rule of a projection whose weights never change.
 struct StaticWeights {
   struct NoUpdate {
@@ -43,6 +55,7 @@ template <PlasticityRule Rule = StaticWeights>
 class MatrixProjection final : public ProjectionBase {
  public:
   static constexpr bool plastic = !std::is_same_v<Rule, StaticWeights>;
+  static constexpr bool defers_to_rows = RowDeferringRule<Rule>;
 
   MatrixProjection(PopulationBase& source, PopulationBase& target, std::string_view port, SynapseMatrix matrix,
                    Rule rule = {})
@@ -77,7 +90,11 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   void deliver_pre(const StepContext& ctx) override {
-    if (first_step_ == kNotYet) first_step_ = ctx.step;
+    if (first_step_ == kNotYet) {
+      first_step_ = ctx.step;
+      if constexpr (defers_to_rows)
+        if (whole_rows_) rule_.defer_post_to_rows(matrix_);
+    }
     const bool learn = plastic && ctx.learning;
     if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
     if (whole_rows_) {
@@ -97,6 +114,10 @@ class MatrixProjection final : public ProjectionBase {
       if (!ctx.learning) return;
       for (Index j : target_.spikes()) rule_.on_post(matrix_, j, ctx.step);
     }
+  }
+
+  void settle() override {
+    if constexpr (defers_to_rows) rule_.settle(matrix_);
   }
 
  private:
@@ -146,7 +167,11 @@ class MatrixProjection final : public ProjectionBase {
       auto update = rule_.begin_step(matrix_, ctx);
       float* weights = matrix_.weights().data();
       for (Index s : arriving) {
-        rule_.on_arrival(matrix_.group_index(s, row_delay_[s]), ctx.step);
+        const std::size_t group = matrix_.group_index(s, row_delay_[s]);
+        if constexpr (defers_to_rows)
+          rule_.on_row_arrival(matrix_, s, group, ctx.step);
+        else
+          rule_.on_arrival(group, ctx.step);
         deliver_row(arrivals, weights, matrix_.row_begin(s), static_cast<Index>(n), update);
       }
       events_ += arriving.size() * n;
@@ -301,6 +326,7 @@ class MatrixProjection final : public ProjectionBase {
   // synapses of those spikes that arrive from `now` on, oldest spike first.
   void switch_mode(Step now, bool to_static) {
     if (to_static) {
+      settle();  // static delivery reads the weights when spikes are emitted
       if (ring_.empty()) allocate_ring();
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
       SpikeHistory::Cursor emitted(source_.history(), now - reach);

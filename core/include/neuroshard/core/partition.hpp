@@ -117,6 +117,7 @@ class Partition {
   void advance();  // one step, in the floating-point mode step() and run_steps() have set
   bool quiet_for(Step steps) const;
   void relax(Step steps);
+  void settle();
 
   PartitionConfig config_;
   TimeGrid time_;

@@ -30,6 +30,9 @@ class ProjectionBase {
   // Whether the projection adds to its targets at steps when no spike arrives (a rate-based
   // drive): a partition holding one is never quiet.
   virtual bool drives_without_spikes() const { return false; }
+  // Brings state whose updates were deferred up to date (weights of a rule that defers its
+  // post-synaptic updates); the partition calls it at the end of every run.
+  virtual void settle() {}
 
   // Synaptic events delivered so far: one pre-synaptic spike reaching one target neuron.
   std::uint64_t events() const { return events_; }

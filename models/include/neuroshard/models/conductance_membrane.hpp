@@ -46,10 +46,10 @@ inline void integrate_conductance_membrane(const ConductanceMembraneConstants& c
 inline constexpr float kQuietConductance = 1e-7f;
 
 inline bool conductances_quiet(std::size_t n, const float* __restrict ge, const float* __restrict gi) {
-  bool quiet = true;
+  int quiet = 1;  // int, not bool: `&` keeps the loop branch-free and vectorised
   for (std::size_t i = 0; i < n; ++i)
-    quiet &= (std::fabs(ge[i]) <= kQuietConductance) & (std::fabs(gi[i]) <= kQuietConductance);
-  return quiet;
+    quiet &= static_cast<int>(std::fabs(ge[i]) <= kQuietConductance) & static_cast<int>(std::fabs(gi[i]) <= kQuietConductance);
+  return quiet != 0;
 }
 
 // `steps` steps of integrate_conductance_membrane with the conductances taken as zero: the forward

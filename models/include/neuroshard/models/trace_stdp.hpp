@@ -7,6 +7,12 @@
 // Traces live as last-event steps (the pre-synaptic one per delay group: its synapses arrive
 // together); decays are read from tables of exp(-n dt / tau), cut to zero
 // below 1e-12 (an effect under the resolution of a float weight).
+//
+// On whole rows (a dense projection with one delay per source) the post-synaptic updates can be
+// deferred: a target spike is logged instead of walking its column (one cache line per source),
+// and each row applies the logged updates it has not seen when it next arrives, in the order they
+// were logged, with the pre-synaptic trace they would have read then (no arrival came between),
+// so every weight goes through the same operations as without deferral. settle() applies the rest.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -59,7 +65,17 @@ class TraceStdp {
     recent_.clear();
     recent_.reserve(m.targets());
     is_recent_.assign(m.targets(), 0);
+    post_log_.clear();
   }
+
+  // From now on, defer post-synaptic updates to the rows (the projection asks for it before its
+  // first learning step when it delivers whole rows).
+  void defer_post_to_rows(const SynapseMatrix& m) {
+    if (!m.dense_rows())
+      fail_parameter("trace STDP: post-synaptic updates can only be deferred to the rows of a dense matrix");
+    defer_to_rows_ = true;
+  }
+  bool defers_post_to_rows() const { return defer_to_rows_; }
 
   // The pre-synaptic update of one step: w = clip(w + sign * nu_pre * post1 of the target).
   struct PreUpdate {
@@ -102,14 +118,23 @@ class TraceStdp {
   // The synapses of one delay group arrive together, so they share their pre-synaptic trace.
   void on_arrival(std::size_t group, Step t) { last_arrival_[group] = static_cast<std::int32_t>(t - epoch_); }
 
+  // Row `source` (delay group g) arrives at step t: first the updates deferred to it, then as
+  // on_arrival.
+  void on_row_arrival(SynapseMatrix& m, Index source, std::size_t g, Step t) {
+    apply_deferred(m, source, g);
+    on_arrival(g, t);
+  }
+
   void on_post(SynapseMatrix& m, Index j, Step t) {
     const double post2 = trace(post2_table_, t - last_post_[j]);
-    float* w = m.weights().data();
     if (post2 > 0.0) {
       const double scale = p_.nu_post * post2;
-      for (std::uint32_t k : m.column(j)) {
-        const double pre = trace(pre_table_, t - arrival_step(k));
-        w[k] = std::clamp(static_cast<float>(w[k] + scale * pre), float(p_.w_min), float(p_.w_max));
+      if (defer_to_rows_) {
+        post_log_.push_back({t, j, scale});
+      } else {
+        float* w = m.weights().data();
+        for (std::uint32_t k : m.column(j))
+          w[k] = potentiated(w[k], scale, trace(pre_table_, t - arrival_step(k)));
       }
     }
     last_post_[j] = t;
@@ -117,6 +142,15 @@ class TraceStdp {
       is_recent_[j] = 1;
       recent_.push_back(j);
     }
+    if (post_log_.size() >= kMaxDeferred) settle(m);
+  }
+
+  // Applies every deferred update to every row (the partition calls it at the end of each run, so
+  // that weights read between runs are current).
+  void settle(SynapseMatrix& m) {
+    if (post_log_.empty()) return;
+    for (Index s = 0; s < m.sources(); ++s) apply_deferred(m, s, group_of_synapse_[m.row_begin(s)]);
+    post_log_.clear();
   }
 
   // Trace values now, for inspection and tests.
@@ -131,9 +165,34 @@ class TraceStdp {
   static constexpr std::int32_t kNeverArrived = INT32_MIN;
   static constexpr Step kRebaseAfter = Step{1} << 30;
 
-  Step arrival_step(std::uint32_t k) const {
-    const std::int32_t a = last_arrival_[group_of_synapse_[k]];
+  // Deferred updates kept before they are applied all at once.
+  static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
+
+  Step arrival_step(std::uint32_t k) const { return group_arrival_step(group_of_synapse_[k]); }
+  Step group_arrival_step(std::size_t g) const {
+    const std::int32_t a = last_arrival_[g];
     return a == kNeverArrived ? kNever : epoch_ + a;
+  }
+
+  // The post-synaptic update: w + nu_post * post2_before * pre, clipped.
+  float potentiated(float w, double scale, double pre) const {
+    return std::clamp(static_cast<float>(w + scale * pre), w_min_, w_max_);
+  }
+
+  // The logged updates row `source` (group g) has not seen: those since its last arrival (a spike
+  // logged in the step of an arrival came after it; the log holds nothing from before a settle).
+  void apply_deferred(SynapseMatrix& m, Index source, std::size_t g) {
+    if (post_log_.empty()) return;
+    const Step arrival = group_arrival_step(g);
+    if (post_log_.back().step < arrival) return;
+    auto e = std::lower_bound(post_log_.begin(), post_log_.end(), arrival,
+                              [](const PostSpike& p, Step t) { return p.step < t; });
+    float* __restrict row = m.weights().data() + m.row_begin(source);
+    // The table ends in the zero of every longer time (and of a row that never arrived).
+    const double* __restrict pre = pre_table_.data();
+    const Step last_entry = static_cast<Step>(pre_table_.size()) - 1;
+    for (const auto end = post_log_.end(); e != end; ++e)
+      row[e->target] = potentiated(row[e->target], e->scale, pre[std::min(e->step - arrival, last_entry)]);
   }
   void rebase(Step now) {
     const Step shift = now - epoch_ - (Step{1} << 20);
@@ -167,6 +226,14 @@ class TraceStdp {
   std::vector<float> pre_increment_;  // per target neuron, this step
   std::vector<Index> recent_;         // targets that spiked less than the increment table's length ago
   std::vector<std::uint8_t> is_recent_;
+  // Deferred post-synaptic updates, in the order of the target spikes (so by step).
+  struct PostSpike {
+    Step step;
+    Index target;
+    double scale;  // nu_post * post2 just before the spike
+  };
+  bool defer_to_rows_ = false;
+  std::vector<PostSpike> post_log_;
 };
 
 static_assert(PlasticityRule<TraceStdp>);
