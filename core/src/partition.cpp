@@ -66,17 +66,17 @@ void Partition::run_steps(Step steps) {
 Step Partition::run_steps_relaxed(Step steps) {
   const detail::FlushSubnormals mode(config_.flush_subnormals);
   const Step end = now_ + steps;
+  Step relaxed = 0;
   while (now_ < end) {
     if (quiet_for(end - now_)) {
-      const Step relaxed = end - now_;
+      relaxed = end - now_;
       relax(relaxed);
-      settle();
-      return relaxed;
+      break;
     }
     for (const Step stop = std::min(end, now_ + kQuietCheckSteps); now_ < stop;) advance();
   }
   settle();
-  return 0;
+  return relaxed;
 }
 
 void Partition::settle() {

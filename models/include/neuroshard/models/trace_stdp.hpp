@@ -188,11 +188,8 @@ class TraceStdp {
     auto e = std::lower_bound(post_log_.begin(), post_log_.end(), arrival,
                               [](const PostSpike& p, Step t) { return p.step < t; });
     float* __restrict row = m.weights().data() + m.row_begin(source);
-    // The table ends in the zero of every longer time (and of a row that never arrived).
-    const double* __restrict pre = pre_table_.data();
-    const Step last_entry = static_cast<Step>(pre_table_.size()) - 1;
-    for (const auto end = post_log_.end(); e != end; ++e)
-      row[e->target] = potentiated(row[e->target], e->scale, pre[std::min(e->step - arrival, last_entry)]);
+    for (; e != post_log_.end(); ++e)
+      row[e->target] = potentiated(row[e->target], e->scale, trace(pre_table_, e->step - arrival));
   }
   void rebase(Step now) {
     const Step shift = now - epoch_ - (Step{1} << 20);
@@ -237,5 +234,6 @@ class TraceStdp {
 };
 
 static_assert(PlasticityRule<TraceStdp>);
+static_assert(RowDeferringRule<TraceStdp>);  // else whole rows would silently update eagerly
 
 }  // namespace neuroshard::models
