@@ -194,19 +194,25 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
-  // Whole rows, static mode: a spike's row is added to the ring slot of its arrival when emitted.
+  // Whole rows, static mode: as in learning mode, a spike joins the list of its arrival step and
+  // its row is added then, into the one buffer of this step's sums, which stays in the L1 cache (a
+  // ring of future sums, one per step of delay, does not); the weights cannot change in between.
   void deliver_static_rows(Step now) {
-    const std::size_t n = matrix_.targets(), slot = static_cast<std::size_t>(now) & ring_mask_;
-    const float* weights = matrix_.weights().data();
-    for (Index s : source_.spikes()) {
-      const std::size_t arrival = static_cast<std::size_t>(now + row_delay_[s]) & ring_mask_;
-      float* __restrict sums = ring_.data() + arrival * n;
-      const float* __restrict weight = weights + matrix_.row_begin(s);
-      for (std::size_t j = 0; j < n; ++j) sums[j] += weight[j];
-      arrival_count_[arrival] += static_cast<std::uint32_t>(n);
+    const std::size_t n = matrix_.targets();
+    for (Index s : source_.spikes())
+      row_arrivals_[static_cast<std::size_t>(now + row_delay_[s]) & ring_mask_].push_back(s);
+    auto& arriving = row_arrivals_[static_cast<std::size_t>(now) & ring_mask_];
+    float* __restrict sums = arrivals_.data();
+    if (!arriving.empty()) {
+      const float* weights = matrix_.weights().data();
+      for (Index s : arriving) {
+        const float* __restrict weight = weights + matrix_.row_begin(s);
+        for (std::size_t j = 0; j < n; ++j) sums[j] += weight[j];
+      }
+      events_ += arriving.size() * n;
+      arriving.clear();
     }
-    events_ += std::exchange(arrival_count_[slot], 0u);
-    flush_arrivals(ring_.data() + slot * n);
+    flush_arrivals(sums);
   }
 
   // Lists the synapses arriving at step `now`, in delivery order, in arriving_ and returns how
@@ -322,11 +328,14 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
-  // Learning mode receives the spikes of the last max_delay steps as in flight; static mode the
+  // Whole rows keep their spikes in flight in the same lists in both modes. Otherwise learning
+  // mode receives the spikes of the last max_delay steps as in flight, and static mode the
   // synapses of those spikes that arrive from `now` on, oldest spike first.
   void switch_mode(Step now, bool to_static) {
+    static_weights_mode_ = to_static;
+    if (to_static) settle();  // static delivery reads weights the rule no longer changes
+    if (whole_rows_) return;
     if (to_static) {
-      settle();  // static delivery reads the weights when spikes are emitted
       if (ring_.empty()) allocate_ring();
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
       SpikeHistory::Cursor emitted(source_.history(), now - reach);
@@ -340,22 +349,12 @@ class MatrixProjection final : public ProjectionBase {
         }
       in_flight_.clear();
       in_flight_head_ = 0;
-      for (auto& list : row_arrivals_) list.clear();
     } else {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
-      for (Step age = reach; age >= 1; --age) {
-        if (!whole_rows_) {
-          add_in_flight(source_.history().at(now - age), now - age);
-          continue;
-        }
-        for (Index s : source_.history().at(now - age))
-          if (row_delay_[s] >= age)
-            row_arrivals_[static_cast<std::size_t>(now - age + row_delay_[s]) & ring_mask_].push_back(s);
-      }
+      for (Step age = reach; age >= 1; --age) add_in_flight(source_.history().at(now - age), now - age);
     }
-    static_weights_mode_ = to_static;
   }
 
   static std::size_t ring_slots(const SynapseMatrix& m) {
@@ -413,7 +412,7 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<std::uint16_t> row_delay_ = row_delays_of(matrix_);  // per source; empty: rows are not whole
   bool whole_rows_ = !row_delay_.empty();
   std::size_t ring_mask_ = ring_slots(matrix_) - 1;
-  // Whole rows, learning mode: the sources whose spikes arrive at each ring slot's step.
+  // Whole rows, both modes: the sources whose spikes arrive at each ring slot's step.
   std::vector<std::vector<Index>> row_arrivals_ =
       std::vector<std::vector<Index>>(whole_rows_ ? ring_mask_ + 1 : 0);
   // The first step this projection delivered: spikes emitted before it existed never arrive.
@@ -421,9 +420,10 @@ class MatrixProjection final : public ProjectionBase {
   Step first_step_ = kNotYet;
   std::vector<float> arrivals_ = std::vector<float>(matrix_.targets(), 0.f);
   std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with slack
-  std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums, static mode
-  std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot, static mode
-  std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target, static mode
+  // Static mode, rows that are not whole:
+  std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums
+  std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot
+  std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target
 };
 
 }  // namespace neuroshard

@@ -30,7 +30,11 @@ class RandomStream {
   // P(k) = (1 - p)^k p. Exactly the distribution of drawing rand() < p on every step.
   std::int64_t geometric(double p) {
     if (p >= 1.0) return 0;
-    const double k = std::floor(std::log(uniform_open_zero()) / std::log1p(-p));
+    return geometric_with_log_keep(std::log1p(-p));
+  }
+  // The same draw for 0 < p < 1 given log1p(-p), for callers that draw many times with one p.
+  std::int64_t geometric_with_log_keep(double log_keep) {
+    const double k = std::floor(std::log(uniform_open_zero()) / log_keep);
     return k > 9.0e18 ? INT64_MAX / 4 : static_cast<std::int64_t>(k);
   }
 

@@ -4,6 +4,7 @@
 // reduction), then the few set bits are found with countr_zero.
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "neuroshard/core/spike_history.hpp"
@@ -25,6 +26,12 @@ inline void collect_spikes(std::size_t n, Fires&& fires, std::vector<Index>& spi
   }
   for (; base < n; ++base)
     if (fires(base)) spikes.push_back(static_cast<Index>(base));
+}
+
+// For models that test their thresholds in the pass that integrates them (one walk over the state
+// instead of two) and keep each answer as 0 or 1: appends the neurons whose answer was 1.
+inline void collect_fired(std::span<const std::int32_t> fired, std::vector<Index>& spikes) {
+  collect_spikes(fired.size(), [&](std::size_t i) { return fired[i] != 0; }, spikes);
 }
 
 }  // namespace neuroshard

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/core/time.hpp"
 
 namespace neuroshard::models {
@@ -25,19 +26,15 @@ struct ConductanceMembraneConstants {
   float dt_over_tau_m, e_rest, e_exc, e_inh, ge_decay, gi_decay;
 };
 
-inline void integrate_conductance_membrane(const ConductanceMembraneConstants& c, std::size_t n, float* __restrict v,
-                                           float* __restrict ge, float* __restrict gi,
-                                           std::int32_t* __restrict refractory_left) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t left = refractory_left[i] > 0 ? refractory_left[i] - 1 : 0;
-    refractory_left[i] = left;
-    const float vi = v[i];
-    const float dv = ((c.e_rest - vi) + ge[i] * (c.e_exc - vi) + gi[i] * (c.e_inh - vi)) * c.dt_over_tau_m;
-    v[i] = blend(left > 0, vi, vi + dv);
-    ge[i] *= c.ge_decay;
-    gi[i] *= c.gi_decay;
-  }
+// One forward-Euler step of one neuron's membrane (frozen while `refractory_left` > 0, counted
+// after this step's decrement), shared by the models' integration passes.
+inline float membrane_step(const ConductanceMembraneConstants& c, float v, float ge, float gi,
+                           std::int32_t refractory_left) {
+  const float dv = ((c.e_rest - v) + ge * (c.e_exc - v) + gi * (c.e_inh - v)) * c.dt_over_tau_m;
+  return blend(refractory_left > 0, v, v + dv);
 }
+
+inline std::int32_t count_down(std::int32_t refractory_left) { return refractory_left > 0 ? refractory_left - 1 : 0; }
 
 // Closed-form relaxation over a quiet stretch (no input; for Partition::run_relaxed). A conductance
 // is negligible below kQuietConductance: what one of that size still adds to v before it has

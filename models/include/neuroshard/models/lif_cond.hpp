@@ -37,6 +37,8 @@ struct LifCond {
   struct State {
     std::vector<float> v, ge, gi;
     std::vector<std::int32_t> refractory_left;
+    std::vector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
+    bool any_fired = false;           // ... and whether any of them passed
   };
 
   static Constants derive(const Parameters& p, double dt) {
@@ -51,18 +53,16 @@ struct LifCond {
 
   static State initial_state(const Parameters& p, std::size_t n) {
     return {std::vector<float>(n, float(p.v_init_mv)), std::vector<float>(n, 0.f), std::vector<float>(n, 0.f),
-            std::vector<std::int32_t>(n, 0)};
+            std::vector<std::int32_t>(n, 0), std::vector<std::int32_t>(n, 0)};
   }
 
+  // Integrates and tests the thresholds in one pass; threshold() lists what the test found.
   static void integrate(State& s, const Constants& c, const StepContext&) {
-    integrate_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(),
-                                   s.refractory_left.data());
+    s.any_fired = integrate_and_test(c, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(), s.fired.data());
   }
 
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    const float* __restrict v = s.v.data();
-    const std::int32_t* __restrict refractory = s.refractory_left.data();
-    collect_spikes(s.v.size(), [&](std::size_t i) { return (v[i] > c.v_thresh) & (refractory[i] == 0); }, spikes);
+  static void threshold(State& s, const Constants&, const StepContext&, std::vector<Index>& spikes) {
+    if (s.any_fired) collect_fired(s.fired, spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
@@ -79,13 +79,34 @@ struct LifCond {
   static void relax(State& s, const Constants& c, const StepContext&, Step steps) {
     relax_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
                                steps);
+    s.any_fired = false;
   }
 
   static float* port(State& s, std::size_t port) { return port == 0 ? s.ge.data() : s.gi.data(); }
   static double read(const State& s, std::size_t variable, Index i) {
     return variable == 0 ? s.v[i] : variable == 1 ? s.ge[i] : s.gi[i];
   }
-};
+
+ private:
+  // The fused pass, written out over plain __restrict pointers so that the vectoriser sees that the
+  // arrays do not overlap (through a lambda it does not). Returns whether any neuron fired.
+  static bool integrate_and_test(const Constants& c, std::size_t n, float* __restrict v, float* __restrict ge,
+                                 float* __restrict gi, std::int32_t* __restrict refractory_left,
+                                 std::int32_t* __restrict fired) {
+    std::int32_t any = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t left = count_down(refractory_left[i]);
+      refractory_left[i] = left;
+      const float v_next = membrane_step(c.membrane, v[i], ge[i], gi[i], left);
+      v[i] = v_next;
+      ge[i] *= c.membrane.ge_decay;
+      gi[i] *= c.membrane.gi_decay;
+      const std::int32_t fires = static_cast<std::int32_t>(v_next > c.v_thresh) & static_cast<std::int32_t>(left == 0);
+      fired[i] = fires;
+      any |= fires;
+    }
+    return any != 0;
+  }};
 
 static_assert(RelaxableModel<LifCond>);
 

@@ -46,6 +46,8 @@ struct LifCondAdaptive {
   struct State {
     std::vector<float> v, ge, gi, theta_scaled;
     std::vector<std::int32_t> refractory_left, since_spike;
+    std::vector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
+    bool any_fired = false;           // ... and whether any of them passed
     double theta_gain = 1.0;
 
     double theta(Index i) const { return theta_scaled[i] * theta_gain; }
@@ -79,32 +81,23 @@ struct LifCondAdaptive {
     s.theta_scaled.assign(n, float(p.theta_init_mv));
     s.refractory_left.assign(n, 0);
     s.since_spike.assign(n, 0);
+    s.fired.assign(n, 0);
     return s;
   }
 
+  // Integrates and tests the thresholds in one pass (with theta's gain of this step); threshold()
+  // lists what the test found.
   static void integrate(State& s, const Constants& c, const StepContext& ctx) {
-    const std::size_t n = s.v.size();
-    integrate_conductance_membrane(c.membrane, n, s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data());
-    std::int32_t* __restrict since = s.since_spike.data();
-    for (std::size_t i = 0; i < n; ++i) since[i] += since[i] < kSinceCap ? 1 : 0;
     if (ctx.learning) {
       s.theta_gain *= c.theta_decay;
       if (s.theta_gain < 0.5) fold_theta_gain(s);
     }
+    s.any_fired = integrate_and_test(c, s.v.size(), static_cast<float>(s.theta_gain), s.theta_scaled.data(), s.v.data(),
+                       s.ge.data(), s.gi.data(), s.refractory_left.data(), s.since_spike.data(), s.fired.data());
   }
 
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    const float gain = static_cast<float>(s.theta_gain);
-    const float* __restrict v = s.v.data();
-    const float* __restrict theta = s.theta_scaled.data();
-    const std::int32_t* __restrict since = s.since_spike.data();
-    const std::int32_t* __restrict refractory = s.refractory_left.data();
-    collect_spikes(
-        s.v.size(),
-        [&](std::size_t i) {
-          return (v[i] > theta[i] * gain + c.threshold_base) & (since[i] > c.timer_steps) & (refractory[i] == 0);
-        },
-        spikes);
+  static void threshold(State& s, const Constants&, const StepContext&, std::vector<Index>& spikes) {
+    if (s.any_fired) collect_fired(s.fired, spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext& ctx, std::span<const Index> spiked) {
@@ -131,6 +124,7 @@ struct LifCondAdaptive {
     relax_conductance_membrane(c.membrane, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
                                steps);
     for (auto& since : s.since_spike) since = static_cast<std::int32_t>(std::min<Step>(Step{since} + steps, kSinceCap));
+    s.any_fired = false;
     if (ctx.learning) {
       s.theta_gain *= std::pow(c.theta_decay, static_cast<double>(steps));
       if (s.theta_gain < 0.5) fold_theta_gain(s);
@@ -151,6 +145,31 @@ struct LifCondAdaptive {
 
  private:
   static constexpr std::int32_t kSinceCap = 1 << 30;  // steps since the last spike stop counting here
+
+  // The fused pass, written out over plain __restrict pointers so that the vectoriser sees that the
+  // arrays do not overlap (through a lambda it does not). Returns whether any neuron fired.
+  static bool integrate_and_test(const Constants& c, std::size_t n, float theta_gain, const float* __restrict theta,
+                                 float* __restrict v, float* __restrict ge, float* __restrict gi,
+                                 std::int32_t* __restrict refractory_left, std::int32_t* __restrict since,
+                                 std::int32_t* __restrict fired) {
+    std::int32_t any = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t left = count_down(refractory_left[i]);
+      refractory_left[i] = left;
+      const float v_next = membrane_step(c.membrane, v[i], ge[i], gi[i], left);
+      v[i] = v_next;
+      ge[i] *= c.membrane.ge_decay;
+      gi[i] *= c.membrane.gi_decay;
+      const std::int32_t steps_since = since[i] + (since[i] < kSinceCap ? 1 : 0);
+      since[i] = steps_since;
+      const std::int32_t fires = static_cast<std::int32_t>(v_next > theta[i] * theta_gain + c.threshold_base) &
+                                 static_cast<std::int32_t>(steps_since > c.timer_steps) &
+                                 static_cast<std::int32_t>(left == 0);
+      fired[i] = fires;
+      any |= fires;
+    }
+    return any != 0;
+  }
 
   static void fold_theta_gain(State& s) {
     for (float& t : s.theta_scaled) t = static_cast<float>(t * s.theta_gain);

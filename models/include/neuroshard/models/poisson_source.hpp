@@ -6,6 +6,7 @@
 // because the process is memoryless.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <queue>
 #include <span>
@@ -40,6 +41,7 @@ struct PoissonSource {
 
   struct State {
     std::vector<float> rate_hz;
+    std::vector<double> log_keep;  // per source, log1p(-rate * dt) of the current rates (0 < rate * dt < 1)
     std::vector<Index> due_first = std::vector<Index>(kHorizon, kNone);  // per ring slot: a source due then
     std::vector<Index> due_next;  // per source: the next source due at the same step
     std::priority_queue<Pending, std::vector<Pending>, std::greater<>> later;
@@ -72,7 +74,11 @@ struct PoissonSource {
   static void threshold(State& s, const Constants& c, const StepContext& ctx, std::vector<Index>& spikes) {
     if (s.redraw) {
       clear_pending(s);
-      for (Index i = 0; i < s.rate_hz.size(); ++i) schedule(s, c, ctx, i, ctx.step);
+      for (Index i = 0; i < s.rate_hz.size(); ++i) {
+        const double p = s.rate_hz[i] * c.dt_s;
+        s.log_keep[i] = p > 0.0 && p < 1.0 ? std::log1p(-p) : 0.0;  // once per rate, not once per draw
+        schedule(s, c, ctx, i, ctx.step);
+      }
     }
     while (!s.later.empty() && s.later.top().first < ctx.step + static_cast<Step>(kHorizon)) {
       const auto [step, i] = s.later.top();
@@ -104,6 +110,7 @@ struct PoissonSource {
  private:
   // Forgets every pending spike, as a change of rates requires before the gaps are redrawn.
   static void clear_pending(State& s) {
+    s.log_keep.resize(s.rate_hz.size());
     std::fill(s.due_first.begin(), s.due_first.end(), kNone);
     s.due_next.assign(s.rate_hz.size(), kNone);
     s.later = {};
@@ -112,7 +119,7 @@ struct PoissonSource {
   static void schedule(State& s, const Constants& c, const StepContext& ctx, Index i, Step from) {
     const double p = s.rate_hz[i] * c.dt_s;
     if (!(p > 0.0)) return;
-    const Step step = from + ctx.rng->geometric(p);
+    const Step step = from + (p >= 1.0 ? 0 : ctx.rng->geometric_with_log_keep(s.log_keep[i]));
     if (step < ctx.step + static_cast<Step>(kHorizon))
       enter(s, step, i);
     else

@@ -187,9 +187,15 @@ class TraceStdp {
     if (post_log_.back().step < arrival) return;
     auto e = std::lower_bound(post_log_.begin(), post_log_.end(), arrival,
                               [](const PostSpike& p, Step t) { return p.step < t; });
+    // Locals, not members, so that the stores into the row cannot be taken to change them.
     float* __restrict row = m.weights().data() + m.row_begin(source);
-    for (; e != post_log_.end(); ++e)
-      row[e->target] = potentiated(row[e->target], e->scale, trace(pre_table_, e->step - arrival));
+    const double* __restrict pre = pre_table_.data();
+    const Step zero_entry = static_cast<Step>(pre_table_.size()) - 1;  // every later step reads it
+    const float w_min = w_min_, w_max = w_max_;
+    for (const PostSpike* __restrict p = &*e, *end = post_log_.data() + post_log_.size(); p != end; ++p) {
+      const double trace_then = pre[std::min(p->step - arrival, zero_entry)];  // p->step >= arrival
+      row[p->target] = std::clamp(static_cast<float>(row[p->target] + p->scale * trace_then), w_min, w_max);
+    }
   }
   void rebase(Step now) {
     const Step shift = now - epoch_ - (Step{1} << 20);
