@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../support/float_bits.hpp"
+#include "../support/input_probe.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
@@ -145,3 +146,39 @@ TEST(WholeRowDelivery, PathIsChosenBeforeTheFirstStep) {
 }
 
 }  // namespace
+
+// Rows that arrive in one step are summed oldest spike first, whichever mode delivers them and
+// whether rows are whole or not: 1 + 2^-24 rounds back to 1, so (1 + 2^-24) + 2^-24 = 1, while the
+// two small weights summed first would give 1 + 2^-23.
+TEST(WholeRowDelivery, SumsTheRowsOfOneStepOldestSpikeFirst) {
+  const float tiny = std::ldexp(1.f, -24);
+  Eigen::MatrixXf weights(3, 2);
+  weights << 1.f, 1.f,  //
+      tiny, tiny,       //
+      tiny, tiny;
+  Eigen::MatrixXf delays_ms(3, 2);  // sources 0, 1, 2 fire at steps 1, 2, 3 and all arrive at step 3
+  delays_ms << 0.2f, 0.2f,          //
+      0.1f, 0.1f,                   //
+      0.f, 0.f;
+  const SpikeListSource::Parameters script{{{1 * kDt, 0}, {2 * kDt, 1}, {3 * kDt, 2}}};
+  TraceStdp::Parameters frozen;  // learning mode with weights that do not move
+  frozen.nu_pre = 0;
+  frozen.nu_post = 0;
+  for (const bool whole_rows : {true, false})
+    for (const bool learning : {true, false}) {
+      Partition p({.dt_ms = kDt});
+      auto& source = p.add_population<SpikeListSource>("source", 3, script);
+      auto& probe = p.add_population<test_support::InputProbe>("probe", 2);
+      auto& projection = p.connect(source, probe, "in", Dense{weights, delays_ms}, TraceStdp{frozen});
+      projection.set_whole_row_delivery(whole_rows);
+      auto& in = p.monitor_state(probe, "in", {0, 1});
+      p.set_learning(learning);
+      p.run_steps(5);
+      for (std::size_t target = 0; target < 2; ++target) {
+        EXPECT_EQ(in.at(3, target) - 1.0, 0.0)
+            << "whole rows " << whole_rows << ", learning " << learning << ", target " << target;
+        EXPECT_EQ(in.at(2, target), 0.f);
+      }
+      EXPECT_EQ(projection.events(), 6u);
+    }
+}
