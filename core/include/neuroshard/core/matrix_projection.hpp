@@ -21,6 +21,8 @@ namespace neuroshard {
 // for every arriving synapse k onto target j right after k has delivered its weight w (which the
 // update may change); on_arrival(g, step) tells of every arriving delay group g (the synapses of
 // one source with one delay, SynapseMatrix::group_index); on_post(m, j, step) of every target spike.
+// An update may depend on its synapse, its target and the step, not on the updates before it in
+// the step: whole rows interleave the updates of up to four rows.
 template <class R>
 concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::size_t g, std::uint32_t k,
                                   Index j, float& w) {
@@ -172,8 +174,14 @@ class MatrixProjection final : public ProjectionBase {
           rule_.on_row_arrival(matrix_, s, group, ctx.step);
         else
           rule_.on_arrival(group, ctx.step);
-        deliver_row(arrivals, weights, matrix_.row_begin(s), static_cast<Index>(n), update);
       }
+      std::size_t r = 0;
+      for (; r + 4 <= arriving.size(); r += 4)
+        deliver_four_rows(arrivals, weights, matrix_.row_begin(arriving[r]), matrix_.row_begin(arriving[r + 1]),
+                          matrix_.row_begin(arriving[r + 2]), matrix_.row_begin(arriving[r + 3]),
+                          static_cast<Index>(n), update);
+      for (; r < arriving.size(); ++r)
+        deliver_row(arrivals, weights, matrix_.row_begin(arriving[r]), static_cast<Index>(n), update);
       events_ += arriving.size() * n;
       arriving.clear();
     }
@@ -194,6 +202,31 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
+  // Four rows in one pass: each target's sum takes the first row's weight, then the second's and so
+  // on, as four passes would (the same order, so the same bits), with a quarter of the sums' loads
+  // and stores. An update depends only on its synapse and target, so interleaving rows leaves it
+  // alone.
+  template <class Update>
+  static void deliver_four_rows(float* __restrict arrivals, float* weights, std::uint32_t f0, std::uint32_t f1,
+                                std::uint32_t f2, std::uint32_t f3, Index n, const Update update) {
+    float* __restrict weight0 = weights + f0;
+    float* __restrict weight1 = weights + f1;
+    float* __restrict weight2 = weights + f2;
+    float* __restrict weight3 = weights + f3;
+    for (Index j = 0; j < n; ++j) {
+      float w0 = weight0[j], w1 = weight1[j], w2 = weight2[j], w3 = weight3[j];
+      arrivals[j] = (((arrivals[j] + w0) + w1) + w2) + w3;
+      update(f0 + j, j, w0);
+      update(f1 + j, j, w1);
+      update(f2 + j, j, w2);
+      update(f3 + j, j, w3);
+      weight0[j] = w0;
+      weight1[j] = w1;
+      weight2[j] = w2;
+      weight3[j] = w3;
+    }
+  }
+
   // Whole rows, static mode: as in learning mode, a spike joins the list of its arrival step and
   // its row is added then, into the one buffer of this step's sums, which stays in the L1 cache (a
   // ring of future sums, one per step of delay, does not); the weights cannot change in between.
@@ -205,8 +238,17 @@ class MatrixProjection final : public ProjectionBase {
     float* __restrict sums = arrivals_.data();
     if (!arriving.empty()) {
       const float* weights = matrix_.weights().data();
-      for (Index s : arriving) {
-        const float* __restrict weight = weights + matrix_.row_begin(s);
+      // Four rows a pass, as in learning mode (deliver_four_rows).
+      std::size_t r = 0;
+      for (; r + 4 <= arriving.size(); r += 4) {
+        const float* __restrict w0 = weights + matrix_.row_begin(arriving[r]);
+        const float* __restrict w1 = weights + matrix_.row_begin(arriving[r + 1]);
+        const float* __restrict w2 = weights + matrix_.row_begin(arriving[r + 2]);
+        const float* __restrict w3 = weights + matrix_.row_begin(arriving[r + 3]);
+        for (std::size_t j = 0; j < n; ++j) sums[j] = (((sums[j] + w0[j]) + w1[j]) + w2[j]) + w3[j];
+      }
+      for (; r < arriving.size(); ++r) {
+        const float* __restrict weight = weights + matrix_.row_begin(arriving[r]);
         for (std::size_t j = 0; j < n; ++j) sums[j] += weight[j];
       }
       events_ += arriving.size() * n;
