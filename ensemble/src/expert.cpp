@@ -127,6 +127,9 @@ std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, b
     inh_->state() = settled_inh_;
   }
   set_input_rates(rates_);
+  // Answering, the expert is one of many shown the same image in turn, and its weights have left
+  // the caches since its last answer (training shows one expert image after image).
+  if (!learning && plastic_) plastic_->prefetch_weights();
   partition_->run(stimulus_ms_);
   if (rest_ms_ > 0) rest(rest_ms_, learning);
   return counts_->counts();

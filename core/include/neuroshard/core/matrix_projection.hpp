@@ -91,6 +91,15 @@ class MatrixProjection final : public ProjectionBase {
     whole_rows_ = on;
   }
 
+  // Asks the caches for the whole weight matrix: a hint, which changes no result. It pays before a
+  // run that reads most rows of a matrix left in main memory (in an ensemble query each expert's
+  // matrix has been evicted by the others'): one sequential stream instead of a first miss per row.
+  void prefetch_weights() const {
+    constexpr std::size_t kLine = 64 / sizeof(float);
+    const auto w = matrix_.weights();
+    for (std::size_t k = 0; k < w.size(); k += kLine) __builtin_prefetch(w.data() + k, 0, 1);
+  }
+
   void deliver_pre(const StepContext& ctx) override {
     if (first_step_ == kNotYet) {
       first_step_ = ctx.step;
