@@ -1,15 +1,14 @@
 #pragma once
 // The membrane shared by the conductance-based LIF models:
 //   tau_m dv/dt = (E_rest - v) + g_e (E_exc - v) + g_i (E_inh - v),  dg/dt = -g / tau_g,
-// v frozen while refractory. Written as one flat loop over structure-of-arrays so that it
-// auto-vectorises.
+// v frozen while refractory. One neuron's step is a plain function of its values, which the models
+// call from their flat loops over structure-of-arrays so that those auto-vectorise.
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-#include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/core/time.hpp"
 
 namespace neuroshard::models {
@@ -49,7 +48,7 @@ inline bool conductances_quiet(std::size_t n, const float* __restrict ge, const 
   return quiet != 0;
 }
 
-// `steps` steps of integrate_conductance_membrane with the conductances taken as zero: the forward
+// `steps` steps of membrane_step with the conductances taken as zero: the forward
 // Euler recurrence v <- v + (E_rest - v) dt / tau_m solved in closed form, v = E_rest + (v -
 // E_rest)(1 - dt / tau_m)^m, m counting the steps after the refractory freeze; the refractory
 // counters and the conductances advance as stepping would advance them.

@@ -58,7 +58,8 @@ struct LifCond {
 
   // Integrates and tests the thresholds in one pass; threshold() lists what the test found.
   static void integrate(State& s, const Constants& c, const StepContext&) {
-    s.any_fired = integrate_and_test(c, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(), s.fired.data());
+    s.any_fired = integrate_and_test(c, s.v.size(), s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
+                                     s.fired.data());
   }
 
   static void threshold(State& s, const Constants&, const StepContext&, std::vector<Index>& spikes) {

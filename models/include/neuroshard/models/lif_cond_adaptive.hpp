@@ -92,8 +92,9 @@ struct LifCondAdaptive {
       s.theta_gain *= c.theta_decay;
       if (s.theta_gain < 0.5) fold_theta_gain(s);
     }
-    s.any_fired = integrate_and_test(c, s.v.size(), static_cast<float>(s.theta_gain), s.theta_scaled.data(), s.v.data(),
-                       s.ge.data(), s.gi.data(), s.refractory_left.data(), s.since_spike.data(), s.fired.data());
+    s.any_fired = integrate_and_test(c, s.v.size(), static_cast<float>(s.theta_gain), s.theta_scaled.data(),
+                                     s.v.data(), s.ge.data(), s.gi.data(), s.refractory_left.data(),
+                                     s.since_spike.data(), s.fired.data());
   }
 
   static void threshold(State& s, const Constants&, const StepContext&, std::vector<Index>& spikes) {
