@@ -90,7 +90,9 @@ struct LifCond {
 
  private:
   // The fused pass, written out over plain __restrict pointers so that the vectoriser sees that the
-  // arrays do not overlap (through a lambda it does not). Returns whether any neuron fired.
+  // arrays do not overlap. Its first six lines are the other conductance model's too: through a
+  // lambda, or a shared helper given the pointers or the elements, GCC 12 left the loop scalar.
+  // Returns whether any neuron fired.
   static bool integrate_and_test(const Constants& c, std::size_t n, float* __restrict v, float* __restrict ge,
                                  float* __restrict gi, std::int32_t* __restrict refractory_left,
                                  std::int32_t* __restrict fired) {
