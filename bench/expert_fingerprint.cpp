@@ -81,7 +81,7 @@ struct Observed {
     const auto& rule = plastic.rule();
     const Step now = expert.partition.now();
     std::vector<double> pre, post1, post2, theta;
-    for (std::uint32_t k = 0; k < plastic.matrix().size(); ++k) pre.push_back(rule.pre_trace(k, now));
+    for (std::uint32_t k = 0; k < plastic.matrix().size(); ++k) pre.push_back(rule.pre_trace(plastic.matrix(), k, now));
     for (Index j = 0; j < plastic.matrix().targets(); ++j) {
       post1.push_back(rule.post1_trace(j, now));
       post2.push_back(rule.post2_trace(j, now));

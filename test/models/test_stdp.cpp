@@ -254,7 +254,7 @@ TEST(TraceStdp, TraceAccessorsReadTheDecayedTraces) {
   auto& projection = partition.connect(pre, post, "ge", Dense{Eigen::MatrixXf::Constant(1, 1, 0.5f)}, TraceStdp{p});
   partition.set_learning(true);
   partition.run_steps(100);
-  EXPECT_DOUBLE_EQ(projection.rule().pre_trace(0, 100), decay(100 - 50, p.tau_pre_ms));
+  EXPECT_DOUBLE_EQ(projection.rule().pre_trace(projection.matrix(), 0, 100), decay(100 - 50, p.tau_pre_ms));
   EXPECT_DOUBLE_EQ(projection.rule().post1_trace(0, 100), decay(100 - 30, p.tau_post1_ms));
   EXPECT_DOUBLE_EQ(projection.rule().post2_trace(0, 100), decay(100 - 30, p.tau_post2_ms));
 }

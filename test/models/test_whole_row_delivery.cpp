@@ -91,7 +91,8 @@ TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
   EXPECT_GT(rows.plastic.events(), 0u);
   const Step now = rows.partition.now();
   for (std::uint32_t k = 0; k < rows.plastic.matrix().size(); ++k)
-    ASSERT_EQ(rows.plastic.rule().pre_trace(k, now), synapses.plastic.rule().pre_trace(k, now)) << "synapse " << k;
+    ASSERT_EQ(rows.plastic.rule().pre_trace(rows.plastic.matrix(), k, now),
+              synapses.plastic.rule().pre_trace(synapses.plastic.matrix(), k, now)) << "synapse " << k;
   for (Index j = 0; j < kNeurons; ++j) {
     EXPECT_EQ(rows.exc.state().v[j], synapses.exc.state().v[j]) << "neuron " << j;
     EXPECT_EQ(rows.exc.state().ge[j], synapses.exc.state().ge[j]) << "neuron " << j;

@@ -148,18 +148,26 @@ class MatrixProjection final : public ProjectionBase {
       float* __restrict weight = matrix_.weights().data();
       const Index* __restrict target = matrix_.target_ids().data();
       const std::uint32_t* __restrict arriving = arriving_.data();
-      for (std::size_t i = 0; i < count; ++i) {
-        // The synapses of one step lie in ~a hundred rows across the matrix: ask for the weight
-        // and target of one kPrefetch arrivals ahead (the list has that much slack).
-        __builtin_prefetch(weight + arriving[i + kPrefetch]);
-        __builtin_prefetch(target + arriving[i + kPrefetch]);
-        const std::uint32_t k = arriving[i];
+      const auto deliver = [&](std::uint32_t k) {
         const Index j = target[k];
         float w = weight[k];
         arrivals[j] += w;
         update(k, j, w);
         weight[k] = w;
+      };
+      std::size_t i = 0;
+      for (; i + 4 <= count; i += 4) {
+        // The synapses of one step lie in ~a hundred rows across the matrix: ask for the weight
+        // and target of one kPrefetch arrivals ahead (the list has that much slack); a group
+        // holds ~4 synapses, mostly in one cache line, so once every four arrivals.
+        __builtin_prefetch(weight + arriving[i + kPrefetch]);
+        __builtin_prefetch(target + arriving[i + kPrefetch]);
+        deliver(arriving[i]);
+        deliver(arriving[i + 1]);
+        deliver(arriving[i + 2]);
+        deliver(arriving[i + 3]);
       }
+      for (; i < count; ++i) deliver(arriving[i]);
       events_ += count;
     }
     flush_arrivals(arrivals);

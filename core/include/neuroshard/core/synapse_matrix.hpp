@@ -52,7 +52,9 @@ class SynapseMatrix {
   // source k / targets() onto target k % targets() (a dense matrix, row-major).
   bool dense_rows() const { return dense_rows_; }
 
-  // Synapse ids ending on `target`, ordered by source.
+  // Synapse ids ending on `target`, ordered by source; the columns lie one after another, `target`'s
+  // from position column_begin(target) on.
+  std::uint32_t column_begin(Index target) const { return column_offset_[target]; }
   std::span<const std::uint32_t> column(Index target) const {
     return {column_synapse_.data() + column_offset_[target], column_synapse_.data() + column_offset_[target + 1]};
   }

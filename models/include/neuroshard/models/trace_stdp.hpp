@@ -56,8 +56,12 @@ class TraceStdp {
     if (m.groups() > UINT32_MAX)
       fail_parameter("trace STDP: {} delay groups (sources x (max delay + 1)), expected at most 2^32 - 1", m.groups());
     last_arrival_.assign(m.groups(), kNeverArrived);
-    group_of_synapse_.resize(m.size());
-    for (std::uint32_t k = 0; k < m.size(); ++k) group_of_synapse_[k] = static_cast<std::uint32_t>(m.group_of_synapse(k));
+    column_group_.resize(m.size());  // the delay group of each synapse, in column order (on_post walks columns)
+    for (Index j = 0; j < m.targets(); ++j) {
+      const auto column = m.column(j);
+      for (std::size_t c = 0; c < column.size(); ++c)
+        column_group_[m.column_begin(j) + c] = static_cast<std::uint32_t>(m.group_of_synapse(column[c]));
+    }
     last_post_.assign(m.targets(), kNever);
     w_min_ = static_cast<float>(p_.w_min);
     w_max_ = static_cast<float>(p_.w_max);
@@ -81,10 +85,12 @@ class TraceStdp {
   struct PreUpdate {
     const float* __restrict increment;
     float w_min, w_max;
-    // std::clamp's result by value (it returns a reference, which keeps a row loop scalar).
+    // std::clamp's result by value (it returns a reference, which keeps a row loop scalar), as a
+    // max then a min (w_min <= w_max), which compile to one instruction each.
     void operator()(std::uint32_t, Index j, float& w) const {
       const float v = w + increment[j];
-      w = v < w_min ? w_min : (w_max < v ? w_max : v);
+      const float above_min = v < w_min ? w_min : v;
+      w = w_max < above_min ? w_max : above_min;
     }
   };
 
@@ -132,9 +138,11 @@ class TraceStdp {
       if (defer_to_rows_) {
         post_log_.push_back({t, j, scale});
       } else {
-        float* w = m.weights().data();
-        for (std::uint32_t k : m.column(j))
-          w[k] = potentiated(w[k], scale, trace(pre_table_, t - arrival_step(k)));
+        float* __restrict w = m.weights().data();
+        const auto column = m.column(j);
+        const std::uint32_t* __restrict group = column_group_.data() + m.column_begin(j);
+        for (std::size_t c = 0; c < column.size(); ++c)
+          w[column[c]] = potentiated(w[column[c]], scale, trace(pre_table_, t - group_arrival_step(group[c])));
       }
     }
     last_post_[j] = t;
@@ -149,12 +157,14 @@ class TraceStdp {
   // that weights read between runs are current).
   void settle(SynapseMatrix& m) {
     if (post_log_.empty()) return;
-    for (Index s = 0; s < m.sources(); ++s) apply_deferred(m, s, group_of_synapse_[m.row_begin(s)]);
+    for (Index s = 0; s < m.sources(); ++s) apply_deferred(m, s, m.group_of_synapse(m.row_begin(s)));
     post_log_.clear();
   }
 
   // Trace values now, for inspection and tests.
-  double pre_trace(std::uint32_t k, Step now) const { return trace(pre_table_, now - arrival_step(k)); }
+  double pre_trace(const SynapseMatrix& m, std::uint32_t k, Step now) const {
+    return trace(pre_table_, now - group_arrival_step(m.group_of_synapse(k)));
+  }
   double post1_trace(Index j, Step now) const { return trace(post1_table_, now - last_post_[j]); }
   double post2_trace(Index j, Step now) const { return trace(post2_table_, now - last_post_[j]); }
 
@@ -168,7 +178,6 @@ class TraceStdp {
   // Deferred updates kept before they are applied all at once.
   static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
 
-  Step arrival_step(std::uint32_t k) const { return group_arrival_step(group_of_synapse_[k]); }
   Step group_arrival_step(std::size_t g) const {
     const std::int32_t a = last_arrival_[g];
     return a == kNeverArrived ? kNever : epoch_ + a;
@@ -224,7 +233,7 @@ class TraceStdp {
   Step epoch_ = 0;
   float w_min_ = 0.f, w_max_ = 1.f;
   std::vector<std::int32_t> last_arrival_;  // per delay group, steps after epoch_
-  std::vector<std::uint32_t> group_of_synapse_;
+  std::vector<std::uint32_t> column_group_;  // per synapse in column order: its delay group
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
   std::vector<Index> recent_;         // targets that spiked less than the increment table's length ago
