@@ -340,8 +340,10 @@ class MatrixProjection final : public ProjectionBase {
         first_wrapped > matrix_.max_delay_steps() ? last : std::max(from, matrix_.group_begin(source, first_wrapped));
     const std::uint32_t* __restrict offset = ring_offset_.data();
     const std::size_t here = slot * n;
+#pragma GCC unroll 4
     for (std::uint32_t k = from; k < wrap; ++k) ring[here + offset[k]] += weight[k];
     const std::size_t wrapped = here - slots * n;  // modulo 2^64: wrapped + offset = offset - (slots - slot) * n
+#pragma GCC unroll 4
     for (std::uint32_t k = wrap; k < last; ++k) ring[wrapped + offset[k]] += weight[k];
   }
 
