@@ -157,9 +157,10 @@ class MatrixProjection final : public ProjectionBase {
       };
       std::size_t i = 0;
       for (; i + 4 <= count; i += 4) {
-        // The synapses of one step lie in ~a hundred rows across the matrix: ask for the weight
-        // and target of one kPrefetch arrivals ahead (the list has that much slack); a group
-        // holds ~4 synapses, mostly in one cache line, so once every four arrivals.
+        // Four arrivals a pass, in list order: the loop is bound by its instruction count, and a
+        // pass of four has one loop test. The synapses of one step lie in ~a hundred rows across
+        // the matrix: ask for the weight and target of one kPrefetch arrivals ahead (the list has
+        // that much slack); a group holds ~4 synapses, mostly in one cache line, so once a pass.
         __builtin_prefetch(weight + arriving[i + kPrefetch]);
         __builtin_prefetch(target + arriving[i + kPrefetch]);
         deliver(arriving[i]);
@@ -340,6 +341,7 @@ class MatrixProjection final : public ProjectionBase {
         first_wrapped > matrix_.max_delay_steps() ? last : std::max(from, matrix_.group_begin(source, first_wrapped));
     const std::uint32_t* __restrict offset = ring_offset_.data();
     const std::size_t here = slot * n;
+    // Unrolled: as the learning loop, these are bound by their instruction count.
 #pragma GCC unroll 4
     for (std::uint32_t k = from; k < wrap; ++k) ring[here + offset[k]] += weight[k];
     const std::size_t wrapped = here - slots * n;  // modulo 2^64: wrapped + offset = offset - (slots - slot) * n
