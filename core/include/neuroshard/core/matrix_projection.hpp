@@ -19,21 +19,24 @@ namespace neuroshard {
 // A plasticity rule keeps its own per-synapse / per-target state. At a learning step with
 // arrivals, begin_step returns the pre-synaptic update of that step, called as update(k, j, w)
 // for every arriving synapse k onto target j right after k has delivered its weight w (which the
-// update may change); on_arrival(g, step) tells of every arriving delay group g (the synapses of
-// one source with one delay, SynapseMatrix::group_index); on_post(m, j, step) of every target spike.
+// update may change); on_arrivals(g, count, step) tells that the delay groups g .. g + count - 1
+// (the synapses of one source with one delay each, SynapseMatrix::group_index, delays increasing by
+// one) arrived at steps step .. step + count - 1; on_post(m, j, step) tells of every target spike.
+// Arrivals are told in batches, each group's in emission order, at the latest before the next
+// on_post call and at settle(): a rule reads them there, not at the arrival steps.
 // An update may depend on its synapse, its target and the step, not on the updates before it in
 // the step: whole rows interleave the updates of up to four rows.
 template <class R>
 concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::size_t g, std::uint32_t k,
                                   Index j, float& w) {
   rule.begin_step(m, ctx)(k, j, w);
-  rule.on_arrival(g, ctx.step);
+  rule.on_arrivals(g, g, ctx.step);
   rule.on_post(m, j, ctx.step);
 };
 
 // Optionally, a rule can defer its post-synaptic updates to whole rows (dense rows, one delay per
 // source): instead of walking a column of the matrix at each target spike, it applies what a row
-// has not seen when the row next arrives (on_row_arrival, in place of on_arrival), and everything
+// has not seen when the row next arrives (on_row_arrival, in place of on_arrivals), and everything
 // at settle(), which the partition calls at the end of every run. Weights are then current
 // between runs and at every arrival, which is where they are read.
 template <class R>
@@ -49,7 +52,7 @@ struct StaticWeights {
     void operator()(std::uint32_t, Index, float&) const {}
   };
   NoUpdate begin_step(SynapseMatrix&, const StepContext&) { return {}; }
-  void on_arrival(std::size_t, Step) {}
+  void on_arrivals(std::size_t, std::size_t, Step) {}
   void on_post(SynapseMatrix&, Index, Step) {}
 };
 
@@ -122,16 +125,28 @@ class MatrixProjection final : public ProjectionBase {
 
   void deliver_post(const StepContext& ctx) override {
     if constexpr (plastic) {
-      if (!ctx.learning) return;
+      if (!ctx.learning || target_.spikes().empty()) return;
+      if (!whole_rows_) tell_arrivals(ctx.step);
       for (Index j : target_.spikes()) rule_.on_post(matrix_, j, ctx.step);
     }
   }
 
   void settle() override {
+    if (!whole_rows_) tell_arrivals(learned_through_);  // none in flight in static mode
     if constexpr (defers_to_rows) rule_.settle(matrix_);
   }
 
  private:
+  // Learning mode: the source spikes in flight from in_flight_head_ on, oldest first. A spike of
+  // source s emitted at step t is kept as s * (max_delay + 1) - t: the delay group it delivers at
+  // step `now` is that plus now. Its delay groups below `told` are known to the rule as arrived (or
+  // arrived before learning mode, so never will be).
+  struct InFlight {
+    Step group_at_zero;
+    Step emitted;
+    Step told;
+  };
+
   // Delivery semantics, identical in both modes: the arrivals of one step at one target are
   // summed in emission order (oldest spike first, then the order of the source's spike list,
   // then the order of the source's row) and the sum is added to the target's port.
@@ -141,6 +156,7 @@ class MatrixProjection final : public ProjectionBase {
   // arrival and the weight it delivers is the weight at arrival.
   void deliver_learning(const StepContext& ctx) {
     float* __restrict arrivals = arrivals_.data();
+    learned_through_ = ctx.step;
     admit_spikes(ctx.step);
     if (in_flight_head_ < in_flight_.size()) {  // else nothing is in flight
       auto update = rule_.begin_step(matrix_, ctx);
@@ -191,7 +207,7 @@ class MatrixProjection final : public ProjectionBase {
         if constexpr (defers_to_rows)
           rule_.on_row_arrival(matrix_, s, group, ctx.step);
         else
-          rule_.on_arrival(group, ctx.step);
+          rule_.on_arrivals(group, 1, ctx.step);
       }
       std::size_t r = 0;
       for (; r + 4 <= arriving.size(); r += 4)
@@ -276,7 +292,7 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   // Lists the synapses arriving at step `now`, in delivery order, in arriving_ and returns how
-  // many; tells the rule of each arriving delay group. One flat list keeps the delivery loop free
+  // many. One flat list keeps the delivery loop free
   // of short, unpredictable per-group loops: each group is written as a fixed block of
   // consecutive ids and the list advances by the group's size.
   std::size_t collect_arrivals(Step now) {
@@ -291,7 +307,6 @@ class MatrixProjection final : public ProjectionBase {
     for (std::size_t i = in_flight_head_; i < end; ++i) {
       const std::size_t g = static_cast<std::size_t>(flight[i].group_at_zero + now);
       const std::uint32_t first = boundary[g], size = boundary[g + 1] - first;
-      rule_.on_arrival(g, now);
       write_consecutive(out + count, first, size);
       count += size;
     }
@@ -370,12 +385,27 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
+  // Tells the rule the arrivals of every spike in flight up to step `through` it has not been told.
+  // Rather than one call per delay group and step (a store into a ~300 KB table at every arrival,
+  // which crowds the first-level cache the delivery loop works in), each spike's arrived groups
+  // are told as one run, at the next target spike, when the spike leaves the flight, or at settle.
+  void tell_arrivals(Step through) {
+    for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i) tell(in_flight_[i], through);
+  }
+  void tell(InFlight& spike, Step through) {
+    const Step last = std::min(through - spike.emitted, matrix_.max_delay_steps());
+    if (last < spike.told) return;
+    rule_.on_arrivals(static_cast<std::size_t>(spike.group_at_zero + spike.emitted + spike.told),
+                      static_cast<std::size_t>(last - spike.told + 1), spike.emitted + spike.told);
+    spike.told = last + 1;
+  }
+
   // Learning mode: this step's spikes join those in flight, which drop out max_delay steps after
   // their emission (the list is compacted once its dropped head outweighs what is left).
   void admit_spikes(Step now) {
     const Step max_delay = matrix_.max_delay_steps();
     while (in_flight_head_ < in_flight_.size() && now - in_flight_[in_flight_head_].emitted > max_delay)
-      ++in_flight_head_;
+      tell(in_flight_[in_flight_head_++], now - 1);
     if (in_flight_head_ == in_flight_.size()) {
       in_flight_.clear();
       in_flight_head_ = 0;
@@ -383,11 +413,12 @@ class MatrixProjection final : public ProjectionBase {
       in_flight_.erase(in_flight_.begin(), in_flight_.begin() + static_cast<std::ptrdiff_t>(in_flight_head_));
       in_flight_head_ = 0;
     }
-    add_in_flight(source_.spikes(), now);
+    add_in_flight(source_.spikes(), now, now);
   }
-  void add_in_flight(std::span<const Index> spikes, Step emitted) {
+  // Spikes emitted at `emitted` whose arrivals from step `from` on are delivered in learning mode.
+  void add_in_flight(std::span<const Index> spikes, Step emitted, Step from) {
     const Step stride = matrix_.max_delay_steps() + 1;
-    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted});
+    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted, from - emitted});
   }
 
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
@@ -416,7 +447,7 @@ class MatrixProjection final : public ProjectionBase {
       std::fill(ring_.begin(), ring_.end(), 0.f);
       std::fill(arrival_count_.begin(), arrival_count_.end(), 0);
       const Step reach = std::min(now - first_step_, matrix_.max_delay_steps());
-      for (Step age = reach; age >= 1; --age) add_in_flight(source_.history().at(now - age), now - age);
+      for (Step age = reach; age >= 1; --age) add_in_flight(source_.history().at(now - age), now - age, now);
     }
   }
 
@@ -462,14 +493,8 @@ class MatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   Rule rule_;
   bool static_weights_mode_ = false;
-  // Learning mode: the source spikes in flight from in_flight_head_ on, oldest first. A spike of
-  // source s emitted at step t is kept as s * (max_delay + 1) - t: the delay group it delivers at
-  // step `now` is that plus now.
-  struct InFlight {
-    Step group_at_zero;
-    Step emitted;
-  };
   std::vector<InFlight> in_flight_;
+  Step learned_through_ = 0;  // the last step delivered in learning mode
   std::size_t in_flight_head_ = 0;
   std::size_t largest_group_ = largest_group_of(matrix_);
   std::vector<std::uint16_t> row_delay_ = row_delays_of(matrix_);  // per source; empty: rows are not whole

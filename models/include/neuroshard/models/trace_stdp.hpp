@@ -121,14 +121,19 @@ class TraceStdp {
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
-  // The synapses of one delay group arrive together, so they share their pre-synaptic trace.
-  void on_arrival(std::size_t group, Step t) { last_arrival_[group] = static_cast<std::int32_t>(t - epoch_); }
+  // The synapses of one delay group arrive together, so they share their pre-synaptic trace: groups
+  // first .. first + count - 1 (one spike's, delays increasing by one) arrived at t, t + 1, ...
+  void on_arrivals(std::size_t first, std::size_t count, Step t) {
+    std::int32_t* __restrict arrival = last_arrival_.data() + first;
+    const auto step = static_cast<std::int32_t>(t - epoch_);
+    for (std::size_t i = 0; i < count; ++i) arrival[i] = step + static_cast<std::int32_t>(i);
+  }
 
   // Row `source` (delay group g) arrives at step t: first the updates deferred to it, then as
-  // on_arrival.
+  // on_arrivals.
   void on_row_arrival(SynapseMatrix& m, Index source, std::size_t g, Step t) {
     apply_deferred(m, source, g);
-    on_arrival(g, t);
+    on_arrivals(g, 1, t);
   }
 
   void on_post(SynapseMatrix& m, Index j, Step t) {
