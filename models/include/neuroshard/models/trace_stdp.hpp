@@ -97,27 +97,21 @@ class TraceStdp {
   // Before the arrivals of a step: the pre-term increment of every target, sign * nu_pre * post1
   // decayed to now, read from a table of those products that ends in a zero. Only the targets
   // that spiked within the table's length are read again; every other target's increment is that
-  // zero, set when it left them.
+  // zero, set when it last was. Targets whose increment has reached the zero leave that list once
+  // every kPruneEvery steps, so the loop of every step has no branch.
   PreUpdate begin_step(SynapseMatrix&, const StepContext& ctx) {
     if (ctx.step - epoch_ > kRebaseAfter) rebase(ctx.step);
     const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
     const float* __restrict table = pre_increment_table_.data();
     const Step* __restrict last_post = last_post_.data();
     float* __restrict increment = pre_increment_.data();
-    Index* __restrict recent = recent_.data();
-    std::size_t count = recent_.size();
-    for (std::size_t i = 0; i < count;) {
+    const Index* __restrict recent = recent_.data();
+    const std::size_t count = recent_.size();
+    for (std::size_t i = 0; i < count; ++i) {
       const Index j = recent[i];
-      const Step elapsed = std::min(ctx.step - last_post[j], last_entry);
-      increment[j] = table[elapsed];
-      if (elapsed == last_entry) {  // its increment stays this zero until it spikes again
-        is_recent_[j] = 0;
-        recent[i] = recent[--count];
-      } else {
-        ++i;
-      }
+      increment[j] = table[std::min(ctx.step - last_post[j], last_entry)];
     }
-    recent_.resize(count);
+    if (ctx.step % kPruneEvery == 0) prune_recent(ctx.step, last_entry);
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
@@ -166,6 +160,15 @@ class TraceStdp {
     post_log_.clear();
   }
 
+  // Drops the targets whose increment is the table's final zero (it stays so until they spike).
+  void prune_recent(Step now, Step last_entry) {
+    std::erase_if(recent_, [&](Index j) {
+      if (now - last_post_[j] < last_entry) return false;
+      is_recent_[j] = 0;
+      return true;
+    });
+  }
+
   // Trace values now, for inspection and tests.
   double pre_trace(const SynapseMatrix& m, std::uint32_t k, Step now) const {
     return trace(pre_table_, now - group_arrival_step(m.group_of_synapse(k)));
@@ -179,6 +182,8 @@ class TraceStdp {
   // hot loop); the epoch moves forward long before an offset could overflow.
   static constexpr std::int32_t kNeverArrived = INT32_MIN;
   static constexpr Step kRebaseAfter = Step{1} << 30;
+
+  static constexpr Step kPruneEvery = 64;  // steps between two prunings of the recent targets
 
   // Deferred updates kept before they are applied all at once.
   static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
