@@ -5,6 +5,10 @@ target_link_libraries(expert_presentation_bench PRIVATE neuroshard::models bench
                       opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(expert_presentation_bench PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")
 
+# What gathers and scatters cost against scalar indexed adds on this CPU.
+add_executable(vector_memory_bench vector_memory_bench.cpp)
+target_link_libraries(vector_memory_bench PRIVATE neuroshard::core benchmark::benchmark)
+
 add_executable(expert_fingerprint expert_fingerprint.cpp)
 target_link_libraries(expert_fingerprint PRIVATE neuroshard::models opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(expert_fingerprint PRIVATE NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}")

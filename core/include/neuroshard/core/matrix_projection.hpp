@@ -292,9 +292,8 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   // Lists the synapses arriving at step `now`, in delivery order, in arriving_ and returns how
-  // many. One flat list keeps the delivery loop free
-  // of short, unpredictable per-group loops: each group is written as a fixed block of
-  // consecutive ids and the list advances by the group's size.
+  // many. One flat list keeps the delivery loop free of short, unpredictable per-group loops: each
+  // group is written as a fixed block of consecutive ids and the list advances by the group's size.
   std::size_t collect_arrivals(Step now) {
     const std::uint32_t* __restrict boundary = matrix_.group_offsets(0).data();
     // Room for the largest possible step: every spike in flight delivering a largest group.
@@ -386,9 +385,10 @@ class MatrixProjection final : public ProjectionBase {
   }
 
   // Tells the rule the arrivals of every spike in flight up to step `through` it has not been told.
-  // Rather than one call per delay group and step (a store into a ~300 KB table at every arrival,
-  // which crowds the first-level cache the delivery loop works in), each spike's arrived groups
-  // are told as one run, at the next target spike, when the spike leaves the flight, or at settle.
+  // Rather than one call per delay group and step (for trace STDP a store into its table of every
+  // group at every arrival, which crowds the first-level cache the delivery loop works in), each
+  // spike's arrived groups are told as one run: at a target spike, when the spike leaves the
+  // flight, at settle.
   void tell_arrivals(Step through) {
     for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i) tell(in_flight_[i], through);
   }
