@@ -24,34 +24,36 @@ std::vector<std::int32_t> indices() {
   return idx;
 }
 
-void report(benchmark::State& state) {
+// Times `pass(table, indices)`, one pass over all indices, and reports the cost per index.
+template <class Pass>
+void time_passes(benchmark::State& state, Pass pass) {
+  std::vector<float> table(kTable, 1.f);
+  const auto idx = indices();
+  for (auto _ : state) {
+    pass(table.data(), idx.data());
+    benchmark::DoNotOptimize(table.data());
+    benchmark::ClobberMemory();
+  }
   const double elements = static_cast<double>(state.iterations()) * kIndices;
-  state.counters["ns_per_element"] = benchmark::Counter(elements * 1e-9, benchmark::Counter::kIsRate |
-                                                                             benchmark::Counter::kInvert);
+  state.counters["ns_per_element"] =
+      benchmark::Counter(elements * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_ScalarReadModifyWrite(benchmark::State& state) {
-  std::vector<float> table(kTable, 0.f);
-  const auto idx = indices();
-  for (auto _ : state) {
-    for (std::int32_t i : idx) table[static_cast<std::size_t>(i)] += 1.f;
-    benchmark::DoNotOptimize(table.data());
-  }
-  report(state);
+  time_passes(state, [](float* table, const std::int32_t* idx) {
+    for (std::size_t i = 0; i < kIndices; ++i) table[idx[i]] += 1.f;
+  });
 }
 BENCHMARK(BM_ScalarReadModifyWrite);
 
 #if defined(__AVX2__)
 void BM_Gather8(benchmark::State& state) {
-  const std::vector<float> table(kTable, 1.f);
-  const auto idx = indices();
-  for (auto _ : state) {
+  time_passes(state, [](float* table, const std::int32_t* idx) {
     __m256 sum = _mm256_setzero_ps();
     for (std::size_t i = 0; i < kIndices; i += 8)
-      sum = _mm256_add_ps(sum, _mm256_i32gather_ps(table.data(), _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&idx[i])), 4));
+      sum = _mm256_add_ps(sum, _mm256_i32gather_ps(table, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + i)), 4));
     benchmark::DoNotOptimize(sum);
-  }
-  report(state);
+  });
 }
 BENCHMARK(BM_Gather8);
 #endif
@@ -63,44 +65,30 @@ __m512 gather16(const float* table, __m512i at) {
 }
 
 void BM_Gather16(benchmark::State& state) {
-  const std::vector<float> table(kTable, 1.f);
-  const auto idx = indices();
-  for (auto _ : state) {
+  time_passes(state, [](float* table, const std::int32_t* idx) {
     __m512 sum = _mm512_setzero_ps();
-    for (std::size_t i = 0; i < kIndices; i += 16)
-      sum = _mm512_add_ps(sum, gather16(table.data(), _mm512_loadu_si512(&idx[i])));
+    for (std::size_t i = 0; i < kIndices; i += 16) sum = _mm512_add_ps(sum, gather16(table, _mm512_loadu_si512(idx + i)));
     benchmark::DoNotOptimize(sum);
-  }
-  report(state);
+  });
 }
 BENCHMARK(BM_Gather16);
 
 void BM_Scatter8(benchmark::State& state) {
-  std::vector<float> table(kTable, 0.f);
-  const auto idx = indices();
-  const __m256 one = _mm256_set1_ps(1.f);
-  for (auto _ : state) {
+  time_passes(state, [](float* table, const std::int32_t* idx) {
     for (std::size_t i = 0; i < kIndices; i += 8)
-      _mm256_i32scatter_ps(table.data(), _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&idx[i])), one, 4);
-    benchmark::DoNotOptimize(table.data());
-  }
-  report(state);
+      _mm256_i32scatter_ps(table, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + i)), _mm256_set1_ps(1.f), 4);
+  });
 }
 BENCHMARK(BM_Scatter8);
 
 // The vector form of the sums' update: gather, add, scatter back (conflict-free lanes).
 void BM_GatherAddScatter16(benchmark::State& state) {
-  std::vector<float> table(kTable, 0.f);
-  const auto idx = indices();
-  const __m512 one = _mm512_set1_ps(1.f);
-  for (auto _ : state) {
+  time_passes(state, [](float* table, const std::int32_t* idx) {
     for (std::size_t i = 0; i < kIndices; i += 16) {
-      const __m512i at = _mm512_loadu_si512(&idx[i]);
-      _mm512_i32scatter_ps(table.data(), at, _mm512_add_ps(gather16(table.data(), at), one), 4);
+      const __m512i at = _mm512_loadu_si512(idx + i);
+      _mm512_i32scatter_ps(table, at, _mm512_add_ps(gather16(table, at), _mm512_set1_ps(1.f)), 4);
     }
-    benchmark::DoNotOptimize(table.data());
-  }
-  report(state);
+  });
 }
 BENCHMARK(BM_GatherAddScatter16);
 #endif
