@@ -27,10 +27,10 @@ namespace neuroshard {
 // An update may depend on its synapse, its target and the step, not on the updates before it in
 // the step: whole rows interleave the updates of up to four rows.
 template <class R>
-concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::size_t g, std::uint32_t k,
-                                  Index j, float& w) {
+concept PlasticityRule = requires(R& rule, SynapseMatrix& m, const StepContext& ctx, std::size_t g, std::size_t count,
+                                  std::uint32_t k, Index j, float& w) {
   rule.begin_step(m, ctx)(k, j, w);
-  rule.on_arrivals(g, g, ctx.step);
+  rule.on_arrivals(g, count, ctx.step);
   rule.on_post(m, j, ctx.step);
 };
 
