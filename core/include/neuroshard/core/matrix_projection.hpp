@@ -46,6 +46,32 @@ concept RowDeferringRule = PlasticityRule<R> && requires(R& rule, SynapseMatrix&
   rule.settle(m);
 };
 
+// w + increment clipped to [w_min, w_max] (w_min <= w_max), as a max then a min: one instruction
+// each, where std::clamp's nested conditional compiles to a compare and a branch.
+inline float add_clipped(float w, float increment, float w_min, float w_max) {
+  const float v = w + increment;
+  const float above_min = v < w_min ? w_min : v;
+  return w_max < above_min ? w_max : above_min;
+}
+
+// The pre-synaptic updates of a batch of steps when a rule's update of an arriving synapse is
+// w = add_clipped(w, increment, w_min, w_max) with an increment that depends on the step and the
+// target only: increment[slot * targets + j] for an arrival at the batch's step `slot` onto j.
+struct TargetIncrements {
+  const float* increment;
+  float w_min, w_max;
+};
+
+// Optionally, a rule whose updates have that form gives them for several steps at once:
+// begin_batch(m, first, steps) returns them for steps first .. first + steps - 1 as they are if no
+// target spikes; on_post(m, j, t) then corrects target j's increments after step t. The update
+// begin_step returns for one step must be the same. Learning delivery can then walk each spike's
+// synapses for a whole batch of steps in one contiguous pass (MatrixProjection, batched learning).
+template <class R>
+concept BatchingRule = PlasticityRule<R> && requires(R& rule, SynapseMatrix& m, Step t) {
+  { rule.begin_batch(m, t, t) } -> std::same_as<TargetIncrements>;
+};
+
 // The rule of a projection whose weights never change.
 struct StaticWeights {
   struct NoUpdate {
@@ -61,6 +87,7 @@ class MatrixProjection final : public ProjectionBase {
  public:
   static constexpr bool plastic = !std::is_same_v<Rule, StaticWeights>;
   static constexpr bool defers_to_rows = RowDeferringRule<Rule>;
+  static constexpr bool batches = BatchingRule<Rule>;
 
   MatrixProjection(PopulationBase& source, PopulationBase& target, std::string_view port, SynapseMatrix matrix,
                    Rule rule = {})
@@ -94,6 +121,21 @@ class MatrixProjection final : public ProjectionBase {
     whole_rows_ = on;
   }
 
+  // Batched learning (a BatchingRule over a matrix where every source reaches every target once,
+  // not delivered as whole rows): the default where possible; the step-by-step path stays
+  // selectable for comparison before the first step. Both give the same bits.
+  bool batches_learning() const { return batches && batched_learning_ && !whole_rows_; }
+  void set_batched_learning(bool on) {
+    if (first_step_ != kNotYet)
+      fail_parameter("projection {} -> {}: the learning path can only be chosen before the first step", source_.name(),
+                     target_.name());
+    if (on && !(batches && batchable_))
+      fail_parameter("projection {} -> {}: batched learning needs a rule with per-target increments and every "
+                     "source connected to every target once, with (max delay + 1) x targets < 2^16", source_.name(),
+                     target_.name());
+    batched_learning_ = on;
+  }
+
   // Asks the caches for the whole weight matrix: a hint, which changes no result. It pays before a
   // run that reads most rows of a matrix left in main memory (in an ensemble query each expert's
   // matrix has been evicted by the others'): one sequential stream instead of a first miss per row.
@@ -106,6 +148,7 @@ class MatrixProjection final : public ProjectionBase {
   void deliver_pre(const StepContext& ctx) override {
     if (first_step_ == kNotYet) {
       first_step_ = ctx.step;
+      if (batches_learning()) allocate_batches();
       if constexpr (defers_to_rows)
         if (whole_rows_) rule_.defer_post_to_rows(matrix_);
     }
@@ -118,6 +161,8 @@ class MatrixProjection final : public ProjectionBase {
         deliver_learning_rows(ctx);
     } else if (static_weights_mode_) {
       deliver_static(ctx.step);
+    } else if (batches_learning()) {
+      deliver_learning_batched(ctx);
     } else {
       deliver_learning(ctx);
     }
@@ -127,12 +172,18 @@ class MatrixProjection final : public ProjectionBase {
     if constexpr (plastic) {
       if (!ctx.learning || target_.spikes().empty()) return;
       if (!whole_rows_) tell_arrivals(ctx.step);
-      for (Index j : target_.spikes()) rule_.on_post(matrix_, j, ctx.step);
+      for (Index j : target_.spikes()) {
+        if (batches_learning())
+          post_in_batch(j, ctx.step);
+        else
+          rule_.on_post(matrix_, j, ctx.step);
+      }
     }
   }
 
   void settle() override {
     if (!whole_rows_) tell_arrivals(learned_through_);  // none in flight in static mode
+    if (batches_learning()) undo_beyond(learned_through_);
     if constexpr (defers_to_rows) rule_.settle(matrix_);
   }
 
@@ -145,6 +196,7 @@ class MatrixProjection final : public ProjectionBase {
     Step group_at_zero;
     Step emitted;
     Step told;
+    Index source;
   };
 
   // Delivery semantics, identical in both modes: the arrivals of one step at one target are
@@ -188,6 +240,128 @@ class MatrixProjection final : public ProjectionBase {
       events_ += count;
     }
     flush_arrivals(arrivals);
+  }
+
+  // Batched learning mode. At the first step of a batch, each spike in flight delivers, in one
+  // contiguous pass over its row, the synapses that arrive within the batch, into the sums of the
+  // batch's steps and with the rule's increments of those steps; a spike emitted later in the
+  // batch does the same for its own arrivals when it is emitted. The sums of one step and target
+  // still form in emission order, and each synapse's arrivals come in order, so the bits are those
+  // of the step-by-step path. What a target's spike changes (its column's weights, its increments
+  // after the spike) is put right at the spike: the column's arrivals after it are undone from the
+  // log of the weights they found and redone (post_in_batch). At settle the arrivals beyond the
+  // last delivered step are undone. A batch cut short by a settle makes the next one as short, so
+  // that stepping one step a run does no extra work; completed batches double the length again.
+  struct BatchRange {
+    Index source;
+    Step emitted;
+    std::uint32_t first, last;  // synapses [first, last) of the source's row
+    std::uint32_t logged;       // where synapse `first`'s weight before its arrival is in the log
+  };
+  struct Affected {
+    std::uint32_t synapse, logged, slot;
+  };
+
+  void deliver_learning_batched(const StepContext& ctx) {
+    const Step now = ctx.step;
+    const bool fresh = now >= batch_end_ || now != learned_through_ + 1;
+    learned_through_ = now;
+    admit_spikes(now);
+    if (fresh) {
+      if (now == batch_end_) batch_length_ = std::min(2 * batch_length_, kBatchSteps);
+      batch_begin_ = now;
+      batch_end_ = now + batch_length_;
+      if constexpr (batches) increments_ = rule_.begin_batch(matrix_, now, batch_length_);
+      ranges_.clear();
+      logged_ = 0;
+      for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i)
+        deliver_range(in_flight_[i].source, in_flight_[i].emitted, now);
+    } else {
+      for (Index s : source_.spikes()) deliver_range(s, now, now);
+    }
+    flush_arrivals(batch_sums_.data() + static_cast<std::size_t>(now - batch_begin_) * matrix_.targets());
+  }
+
+  // The synapses of a spike of `source` emitted at `emitted` that arrive from step `from` to the
+  // batch's end.
+  void deliver_range(Index source, Step emitted, Step from) {
+    const std::uint32_t first = matrix_.group_begin(source, from - emitted);
+    const std::uint32_t last = batch_end_ - emitted > matrix_.max_delay_steps()
+                                   ? matrix_.row_end(source)
+                                   : matrix_.group_begin(source, batch_end_ - emitted);
+    if (first == last) return;
+    const std::size_t count = last - first;
+    if (log_.size() < logged_ + count) log_.resize(2 * (logged_ + count));
+    ranges_.push_back({source, emitted, first, last, static_cast<std::uint32_t>(logged_)});
+    // Synapse k of a spike emitted at the batch's first step lands at batch_offset_[k] = delay x
+    // targets + target in the sums and increments of the batch; one emitted `emitted` is shifted
+    // by (emitted - batch_begin) x targets.
+    const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(emitted - batch_begin_) *
+                                 static_cast<std::ptrdiff_t>(matrix_.targets());
+    const std::uint16_t* __restrict offset = batch_offset_.data();
+    float* __restrict weight = matrix_.weights().data();
+    float* __restrict sums = batch_sums_.data() + shift;
+    const float* __restrict increment = increments_.increment + shift;
+    float* __restrict log = log_.data() + logged_ - first;
+    const float w_min = increments_.w_min, w_max = increments_.w_max;
+#pragma GCC unroll 4
+    for (std::uint32_t k = first; k < last; ++k) {
+      const std::size_t at = offset[k];
+      const float w = weight[k];
+      log[k] = w;
+      sums[at] += w;
+      weight[k] = add_clipped(w, increment[at], w_min, w_max);
+    }
+    logged_ += count;
+    events_ += count;
+  }
+
+  // Target j spiked at step t: its synapses' arrivals after t in this batch are undone (the latest
+  // first, so each weight ends at what its first such arrival found), the rule sees the spike, and
+  // they are redone in order with the weights and increments that follow it.
+  void post_in_batch(Index j, Step t) {
+    if (t + 1 >= batch_end_) {
+      rule_.on_post(matrix_, j, t);
+      return;
+    }
+    affected_.clear();
+    const auto column = matrix_.column(j);
+    const std::uint16_t* delay = matrix_.delays().data();
+    for (const BatchRange& r : ranges_) {
+      const std::uint32_t k = column[r.source];  // the source's one synapse onto j
+      if (k < r.first || k >= r.last || r.emitted + delay[k] <= t) continue;
+      affected_.push_back({k, r.logged + (k - r.first), static_cast<std::uint32_t>(r.emitted + delay[k] - batch_begin_)});
+    }
+    float* weight = matrix_.weights().data();
+    for (auto a = affected_.rbegin(); a != affected_.rend(); ++a) weight[a->synapse] = log_[a->logged];
+    rule_.on_post(matrix_, j, t);
+    const std::size_t n = matrix_.targets();
+    for (Step slot = t + 1 - batch_begin_; slot < batch_length_; ++slot) batch_sums_[static_cast<std::size_t>(slot) * n + j] = 0.f;
+    for (const Affected& a : affected_) {
+      const std::size_t at = a.slot * n + j;
+      const float w = weight[a.synapse];
+      log_[a.logged] = w;
+      batch_sums_[at] += w;
+      weight[a.synapse] = add_clipped(w, increments_.increment[at], increments_.w_min, increments_.w_max);
+    }
+  }
+
+  // Undoes the arrivals after step `through`, latest first, and ends the batch. Rows are sorted by
+  // delay, so in each range those are a tail.
+  void undo_beyond(Step through) {
+    if (batch_end_ == kNotYet) return;
+    float* weight = matrix_.weights().data();
+    const std::uint16_t* delay = matrix_.delays().data();
+    for (auto r = ranges_.rbegin(); r != ranges_.rend(); ++r)
+      for (std::uint32_t k = r->last; k-- > r->first && r->emitted + delay[k] > through;) {
+        weight[k] = log_[r->logged + (k - r->first)];
+        --events_;
+      }
+    if (through + 1 < batch_end_) batch_length_ = std::max<Step>(1, through + 1 - batch_begin_);
+    ranges_.clear();
+    logged_ = 0;
+    std::fill(batch_sums_.begin(), batch_sums_.end(), 0.f);
+    batch_end_ = kNotYet;
   }
 
   // Whole rows, learning mode: a spike joins the list of its arrival step when it is emitted
@@ -418,7 +592,7 @@ class MatrixProjection final : public ProjectionBase {
   // Spikes emitted at `emitted` whose arrivals from step `from` on are delivered in learning mode.
   void add_in_flight(std::span<const Index> spikes, Step emitted, Step from) {
     const Step stride = matrix_.max_delay_steps() + 1;
-    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted, from - emitted});
+    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted, from - emitted, s});
   }
 
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
@@ -486,6 +660,31 @@ class MatrixProjection final : public ProjectionBase {
     return largest;
   }
 
+  // Whether batched learning can run: every source reaches every target once (column j lists
+  // one synapse per source, in source order) and every (delay, target) offset fits 16 bits.
+  static bool batchable(const SynapseMatrix& m) {
+    const std::size_t n = m.targets(), sources = m.sources();
+    if (m.size() != sources * n || (static_cast<std::size_t>(m.max_delay_steps()) + 1) * n > UINT16_MAX + std::size_t{1})
+      return false;
+    for (Index j = 0; j < n; ++j) {
+      const auto column = m.column(j);
+      if (column.size() != sources) return false;
+      for (Index s = 0; s < sources; ++s)
+        if (m.source(column[s]) != s) return false;
+    }
+    return true;
+  }
+  void allocate_batches() {
+    const std::size_t n = matrix_.targets();
+    batch_offset_.resize(matrix_.size());
+    for (std::uint32_t k = 0; k < matrix_.size(); ++k)
+      batch_offset_[k] = static_cast<std::uint16_t>(matrix_.delay(k) * n + matrix_.target(k));
+    batch_sums_.assign(static_cast<std::size_t>(kBatchSteps) * n, 0.f);
+  }
+
+  // Steps a batch: 8, 16, 32, 64, 128 measured, 32 the fastest on a training block (its sums
+  // and increments, 2 x 51 KB for 400 targets, stay in the second-level cache).
+  static constexpr Step kBatchSteps = 32;
   static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
   static constexpr std::size_t kPrefetch = 32;  // arrivals between a prefetch and its use
   static_assert(kBlock == 16, "write_consecutive spells out one block");
@@ -512,6 +711,17 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<float> ring_;  // (power-of-two slots) x targets arrival sums
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot
   std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target
+  // Batched learning mode:
+  bool batchable_ = batches && batchable(matrix_);
+  bool batched_learning_ = batchable_;
+  std::vector<std::uint16_t> batch_offset_;  // per synapse: delay x targets + target
+  std::vector<float> batch_sums_;            // per step of the batch and target
+  TargetIncrements increments_{};
+  Step batch_begin_ = 0, batch_end_ = kNotYet, batch_length_ = kBatchSteps;
+  std::vector<BatchRange> ranges_;  // the batch's deliveries, in order
+  std::vector<float> log_;          // per synapse of each range: the weight its arrival found
+  std::size_t logged_ = 0;
+  std::vector<Affected> affected_;  // scratch of post_in_batch
 };
 
 }  // namespace neuroshard

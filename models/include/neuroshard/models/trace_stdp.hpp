@@ -68,6 +68,8 @@ class TraceStdp {
     pre_increment_.assign(m.targets(), 0.f);  // = the table's last entry, as for a target that never spiked
     recent_.clear();
     recent_.reserve(m.targets());
+    batch_increment_.clear();
+    batch_first_ = batch_steps_ = 0;
     is_recent_.assign(m.targets(), 0);
     post_log_.clear();
   }
@@ -85,13 +87,9 @@ class TraceStdp {
   struct PreUpdate {
     const float* __restrict increment;
     float w_min, w_max;
-    // std::clamp's result by value (it returns a reference, which keeps a row loop scalar), as a
-    // max then a min (w_min <= w_max), which compile to one instruction each.
-    void operator()(std::uint32_t, Index j, float& w) const {
-      const float v = w + increment[j];
-      const float above_min = v < w_min ? w_min : v;
-      w = w_max < above_min ? w_max : above_min;
-    }
+    // std::clamp's result by value (it returns a reference, which keeps a row loop scalar), as
+    // add_clipped gives it, the form batched learning uses too.
+    void operator()(std::uint32_t, Index j, float& w) const { w = add_clipped(w, increment[j], w_min, w_max); }
   };
 
   // Before the arrivals of a step: the pre-term increment of every target, sign * nu_pre * post1
@@ -113,6 +111,21 @@ class TraceStdp {
     }
     if (ctx.step % kPruneEvery == 0) prune_recent(ctx.step, last_entry);
     return {pre_increment_.data(), w_min_, w_max_};
+  }
+
+  // The pre-synaptic updates of steps first .. first + steps - 1 at once (batched learning): the
+  // increment of each step and target as begin_step would give it if no target spikes in
+  // between; on_post corrects a spiking target's increments after its spike.
+  TargetIncrements begin_batch(SynapseMatrix& m, Step first, Step steps) {
+    if (first - epoch_ > kRebaseAfter) rebase(first);
+    const std::size_t size = static_cast<std::size_t>(steps) * m.targets();
+    if (batch_increment_.size() < size) batch_increment_.resize(size, 0.f);  // every target's zero
+    if (first / kPruneEvery != batch_first_ / kPruneEvery)
+      prune_recent(first, static_cast<Step>(pre_increment_table_.size()) - 1);
+    batch_first_ = first;
+    batch_steps_ = steps;
+    for (Index j : recent_) refresh_batch(j, 0);
+    return {batch_increment_.data(), w_min_, w_max_};
   }
 
   // The synapses of one delay group arrive together, so they share their pre-synaptic trace: groups
@@ -145,6 +158,7 @@ class TraceStdp {
       }
     }
     last_post_[j] = t;
+    if (t >= batch_first_ && t + 1 < batch_first_ + batch_steps_) refresh_batch(j, t + 1 - batch_first_);
     if (!is_recent_[j]) {
       is_recent_[j] = 1;
       recent_.push_back(j);
@@ -165,6 +179,7 @@ class TraceStdp {
     std::erase_if(recent_, [&](Index j) {
       if (now - last_post_[j] < last_entry) return false;
       is_recent_[j] = 0;
+      for (std::size_t at = j; at < batch_increment_.size(); at += last_post_.size()) batch_increment_[at] = 0.f;
       return true;
     });
   }
@@ -187,6 +202,15 @@ class TraceStdp {
 
   // Deferred updates kept before they are applied all at once.
   static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
+
+  // Target j's batch increments from slot `from` on.
+  void refresh_batch(Index j, Step from) {
+    const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
+    const std::size_t n = last_post_.size();
+    for (Step slot = from; slot < batch_steps_; ++slot)
+      batch_increment_[static_cast<std::size_t>(slot) * n + j] =
+          pre_increment_table_[static_cast<std::size_t>(std::min(batch_first_ + slot - last_post_[j], last_entry))];
+  }
 
   Step group_arrival_step(std::size_t g) const {
     const std::int32_t a = last_arrival_[g];
@@ -246,6 +270,10 @@ class TraceStdp {
   std::vector<std::uint32_t> column_group_;  // per synapse in column order: its delay group
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
+  // Batched learning: per step of the batch and target, the zero of the table for targets not
+  // in recent_ (whatever the batch's length, so every slot a later, longer batch reads is right).
+  std::vector<float> batch_increment_;
+  Step batch_first_ = 0, batch_steps_ = 0;
   std::vector<Index> recent_;         // targets that spiked less than the increment table's length ago
   std::vector<std::uint8_t> is_recent_;
   // Deferred post-synaptic updates, in the order of the target spikes (so by step).
@@ -260,5 +288,6 @@ class TraceStdp {
 
 static_assert(PlasticityRule<TraceStdp>);
 static_assert(RowDeferringRule<TraceStdp>);  // else whole rows would silently update eagerly
+static_assert(BatchingRule<TraceStdp>);  // else per-synapse delays would learn step by step
 
 }  // namespace neuroshard::models

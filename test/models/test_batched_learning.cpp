@@ -1,0 +1,143 @@
+// Batched learning (MatrixProjection with a BatchingRule: each spike's synapses arriving within a
+// batch of steps delivered in one pass, the arrivals after a target spike undone and redone at
+// the spike, those after a run's end undone at settle) against the step-by-step learning path on
+// the same network: the small expert's shape with one delay per synapse up to 10 ms (rows longer
+// than a batch), inputs fast enough that targets spike inside most batches, learning switched
+// while spikes are in flight, runs cut at odd steps, weight normalisation between presentations.
+// The two paths must give the same bits: every spike, weight, trace, membrane and the event count.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "../support/float_bits.hpp"
+#include "../support/small_expert.hpp"
+#include "../support/time_step.hpp"
+#include "neuroshard/models/all.hpp"
+
+namespace {
+
+using namespace neuroshard;
+using namespace neuroshard::models;
+
+using neuroshard::test_support::float_bits;
+using neuroshard::test_support::kDt;
+
+constexpr Index kInputs = test_support::SmallExpert::kInputs, kNeurons = test_support::SmallExpert::kNeurons;
+
+// Weights U[0, 0.6), delays U[0, 10) ms, one per synapse.
+Dense long_delay_input() {
+  RandomStream rng(21, {4});
+  Eigen::MatrixXf w(kInputs, kNeurons), d(kInputs, kNeurons);
+  for (Eigen::Index k = 0; k < w.size(); ++k) w(k) = float(0.6 * rng.uniform());
+  for (Eigen::Index k = 0; k < d.size(); ++k) d(k) = float(10.0 * rng.uniform());
+  return {w, d};
+}
+
+struct Learner : test_support::SmallExpert {
+  SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
+  SpikeRasterMonitor& input_spikes = partition.monitor_spikes(input);
+
+  Learner(PreTermSign sign, bool batched)
+      : SmallExpert({.dt_ms = kDt, .seed = 9, .max_delay_ms = 12.0}, long_delay_input(), {.pre_sign = sign}) {
+    plastic.set_batched_learning(batched);
+  }
+
+  // Presentations of 80 ms with learning toggled at fixed steps inside them, then 20 ms of rest,
+  // stepped one step a call or run from one toggle to the next.
+  void run(bool step_by_step) {
+    std::vector<float> rates(kInputs);
+    for (Index i = 0; i < kInputs; ++i) rates[i] = 90.f + float(i % 7) * 12.f;
+    const std::vector<Step> toggles{5, 41, 42, 77, 300, 301, 333, 590, 800, 1000};  // 800: input off
+    for (int presentation = 0; presentation < 4; ++presentation) {
+      normalise_incoming(plastic.matrix(), 40.0);
+      input.state().set_rates(rates);
+      bool learning = presentation != 1;  // one presentation starts with learning off
+      Step s = 0;
+      for (Step toggle : toggles) {
+        partition.set_learning(learning);
+        if (step_by_step)
+          for (; s < toggle; ++s) partition.step();
+        else
+          partition.run_steps(toggle - std::exchange(s, toggle));
+        if (toggle == 800)
+          input.state().set_all(0.f);
+        else
+          learning = !learning;
+      }
+      std::rotate(rates.begin(), rates.begin() + 3, rates.end());
+    }
+  }
+};
+
+class BatchedLearning : public ::testing::TestWithParam<std::tuple<PreTermSign, bool>> {};
+
+TEST_P(BatchedLearning, GivesTheBitsOfTheStepByStepPath) {
+  const auto [sign, step_by_step] = GetParam();
+  Learner batched(sign, true), stepped(sign, false);
+  ASSERT_TRUE(batched.plastic.batches_learning());
+  ASSERT_FALSE(stepped.plastic.batches_learning());
+  SynapseMatrix untrained = batched.plastic.matrix();
+  normalise_incoming(untrained, 40.0);
+  batched.run(step_by_step);
+  stepped.run(step_by_step);
+
+  ASSERT_EQ(batched.input_spikes.events(), stepped.input_spikes.events());
+  // Batches are 32 steps: most of these spikes fall inside one and are put right there.
+  ASSERT_GT(batched.exc_spikes.events().size(), 100u) << "the test needs post-synaptic spikes for STDP";
+  EXPECT_EQ(batched.exc_spikes.events(), stepped.exc_spikes.events());
+  EXPECT_EQ(float_bits(batched.plastic.matrix().weights()), float_bits(stepped.plastic.matrix().weights()));
+  EXPECT_EQ(batched.plastic.events(), stepped.plastic.events());
+  const Step now = batched.partition.now();
+  for (std::uint32_t k = 0; k < batched.plastic.matrix().size(); ++k)
+    ASSERT_EQ(batched.plastic.rule().pre_trace(batched.plastic.matrix(), k, now),
+              stepped.plastic.rule().pre_trace(stepped.plastic.matrix(), k, now)) << "synapse " << k;
+  for (Index j = 0; j < kNeurons; ++j) {
+    EXPECT_EQ(batched.exc.state().v[j], stepped.exc.state().v[j]) << "neuron " << j;
+    EXPECT_EQ(batched.exc.state().ge[j], stepped.exc.state().ge[j]) << "neuron " << j;
+    EXPECT_EQ(batched.exc.state().theta_scaled[j], stepped.exc.state().theta_scaled[j]) << "neuron " << j;
+  }
+  // Learning changed the weights: the comparison is not of two untouched matrices.
+  float largest_change = 0.f;
+  for (std::uint32_t k = 0; k < untrained.size(); ++k)
+    largest_change = std::max(largest_change, std::abs(batched.plastic.matrix().weights()[k] - untrained.weights()[k]));
+  EXPECT_GT(largest_change, 1e-3f);
+}
+
+INSTANTIATE_TEST_SUITE_P(PreTermAndRuns, BatchedLearning,
+                         ::testing::Combine(::testing::Values(PreTermSign::Potentiate, PreTermSign::Depress),
+                                            ::testing::Bool()));
+
+TEST(BatchedLearning, IsChosenOnlyWhereEverySourceReachesEveryTargetOnce) {
+  Partition p({.dt_ms = kDt, .max_delay_ms = 12.0});
+  auto& source = p.add_population<PoissonSource>("source", 3);
+  auto& target = p.add_population<LifCond>("target", 4);
+  Eigen::MatrixXf delays = Eigen::MatrixXf::Constant(3, 4, 1.0f);
+  delays(1, 2) = 0.5f;
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Constant(3, 4, 0.5f);
+  EXPECT_TRUE(p.connect(source, target, "ge", Dense{w, delays}, TraceStdp{}).batches_learning());
+  // One delay per source: delivered as whole rows, which batch nothing.
+  EXPECT_FALSE(p.connect(source, target, "ge", Dense{w}, TraceStdp{}).batches_learning());
+  EXPECT_FALSE(p.connect(source, target, "ge", Dense{w, delays}).batches_learning());  // static weights
+
+  // A sparse projection: some source misses some target.
+  auto& sparse = p.connect(source, target, "ge", Sparse{{0, 1, 1, 2}, {1, 3}, {0.5f, 0.5f}, {1.0f, 2.0f}}, TraceStdp{});
+  EXPECT_FALSE(sparse.batches_learning());
+  try {
+    sparse.set_batched_learning(true);
+    FAIL() << "batched learning accepted on a sparse projection";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("source -> target"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("every source connected to every target once"), std::string::npos) << e.what();
+  }
+  auto& dense = p.connect(source, target, "ge", Dense{w, delays}, TraceStdp{});
+  p.run(1.0);
+  EXPECT_THROW(dense.set_batched_learning(false), Error);  // after the first step
+}
+
+}  // namespace
