@@ -131,7 +131,7 @@ class MatrixProjection final : public ProjectionBase {
                      target_.name());
     if (on && !(batches && batchable_))
       fail_parameter("projection {} -> {}: batched learning needs a rule with per-target increments and every "
-                     "source connected to every target once, with (max delay + 1) x targets < 2^16", source_.name(),
+                     "source connected to every target once, with (max delay steps + 1) x targets at most 2^16", source_.name(),
                      target_.name());
     batched_learning_ = on;
   }
@@ -148,7 +148,6 @@ class MatrixProjection final : public ProjectionBase {
   void deliver_pre(const StepContext& ctx) override {
     if (first_step_ == kNotYet) {
       first_step_ = ctx.step;
-      if (batches_learning()) allocate_batches();
       if constexpr (defers_to_rows)
         if (whole_rows_) rule_.defer_post_to_rows(matrix_);
     }
@@ -268,6 +267,7 @@ class MatrixProjection final : public ProjectionBase {
     learned_through_ = now;
     admit_spikes(now);
     if (fresh) {
+      if (batch_offset_.size() != matrix_.size()) allocate_batches();  // at the first learning step
       if (now == batch_end_) batch_length_ = std::min(2 * batch_length_, kBatchSteps);
       batch_begin_ = now;
       batch_end_ = now + batch_length_;

@@ -34,7 +34,8 @@ class ProjectionBase {
   // post-synaptic updates); the partition calls it at the end of every run.
   virtual void settle() {}
 
-  // Synaptic events delivered so far: one pre-synaptic spike reaching one target neuron.
+  // Synaptic events delivered so far: one pre-synaptic spike reaching one target neuron. Exact
+  // between runs; inside one, batched learning counts a batch's arrivals when it delivers them.
   std::uint64_t events() const { return events_; }
 
  protected:
