@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../support/float_bits.hpp"
+#include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
@@ -39,12 +40,9 @@ Dense long_delay_input() {
   return {w, d};
 }
 
-struct Learner : test_support::SmallExpert {
-  SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
-  SpikeRasterMonitor& input_spikes = partition.monitor_spikes(input);
-
+struct Learner : test_support::WatchedSmallExpert {
   Learner(PreTermSign sign, bool batched)
-      : SmallExpert({.dt_ms = kDt, .seed = 9, .max_delay_ms = 12.0}, long_delay_input(), {.pre_sign = sign}) {
+      : WatchedSmallExpert({.dt_ms = kDt, .seed = 9, .max_delay_ms = 12.0}, long_delay_input(), {.pre_sign = sign}) {
     plastic.set_batched_learning(batched);
   }
 
@@ -53,25 +51,13 @@ struct Learner : test_support::SmallExpert {
   void run(bool step_by_step) {
     std::vector<float> rates(kInputs);
     for (Index i = 0; i < kInputs; ++i) rates[i] = 90.f + float(i % 7) * 12.f;
-    const std::vector<Step> toggles{5, 41, 42, 77, 300, 301, 333, 590, 800, 1000};  // 800: input off
-    for (int presentation = 0; presentation < 4; ++presentation) {
-      normalise_incoming(plastic.matrix(), 40.0);
-      input.state().set_rates(rates);
-      bool learning = presentation != 1;  // one presentation starts with learning off
-      Step s = 0;
-      for (Step toggle : toggles) {
-        partition.set_learning(learning);
-        if (step_by_step)
-          for (; s < toggle; ++s) partition.step();
-        else
-          partition.run_steps(toggle - std::exchange(s, toggle));
-        if (toggle == 800)
-          input.state().set_all(0.f);
-        else
-          learning = !learning;
-      }
-      std::rotate(rates.begin(), rates.begin() + 3, rates.end());
-    }
+    test_support::run_toggled(*this,
+                              {.rates = rates,
+                               .toggles = {5, 41, 42, 77, 300, 301, 333, 590, 800, 1000},
+                               .input_off = 800,
+                               .starts_with_learning_off = 1,
+                               .rotate_by = 3},
+                              step_by_step);
   }
 };
 
@@ -87,26 +73,8 @@ TEST_P(BatchedLearning, GivesTheBitsOfTheStepByStepPath) {
   batched.run(step_by_step);
   stepped.run(step_by_step);
 
-  ASSERT_EQ(batched.input_spikes.events(), stepped.input_spikes.events());
-  // Batches are 32 steps: most of these spikes fall inside one and are put right there.
-  ASSERT_GT(batched.exc_spikes.events().size(), 100u) << "the test needs post-synaptic spikes for STDP";
-  EXPECT_EQ(batched.exc_spikes.events(), stepped.exc_spikes.events());
-  EXPECT_EQ(float_bits(batched.plastic.matrix().weights()), float_bits(stepped.plastic.matrix().weights()));
-  EXPECT_EQ(batched.plastic.events(), stepped.plastic.events());
-  const Step now = batched.partition.now();
-  for (std::uint32_t k = 0; k < batched.plastic.matrix().size(); ++k)
-    ASSERT_EQ(batched.plastic.rule().pre_trace(batched.plastic.matrix(), k, now),
-              stepped.plastic.rule().pre_trace(stepped.plastic.matrix(), k, now)) << "synapse " << k;
-  for (Index j = 0; j < kNeurons; ++j) {
-    EXPECT_EQ(batched.exc.state().v[j], stepped.exc.state().v[j]) << "neuron " << j;
-    EXPECT_EQ(batched.exc.state().ge[j], stepped.exc.state().ge[j]) << "neuron " << j;
-    EXPECT_EQ(batched.exc.state().theta_scaled[j], stepped.exc.state().theta_scaled[j]) << "neuron " << j;
-  }
-  // Learning changed the weights: the comparison is not of two untouched matrices.
-  float largest_change = 0.f;
-  for (std::uint32_t k = 0; k < untrained.size(); ++k)
-    largest_change = std::max(largest_change, std::abs(batched.plastic.matrix().weights()[k] - untrained.weights()[k]));
-  EXPECT_GT(largest_change, 1e-3f);
+  // Batches are 32 steps: most of the excitatory spikes fall inside one and are put right there.
+  test_support::expect_same_learning(batched, stepped, 100, untrained);
 }
 
 INSTANTIATE_TEST_SUITE_P(PreTermAndRuns, BatchedLearning,

@@ -16,6 +16,7 @@
 
 #include "../support/float_bits.hpp"
 #include "../support/input_probe.hpp"
+#include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
 #include "neuroshard/models/all.hpp"
@@ -31,12 +32,9 @@ using neuroshard::test_support::kDt;
 constexpr Index kInputs = test_support::SmallExpert::kInputs, kNeurons = test_support::SmallExpert::kNeurons;
 
 // The small expert on per-source delays, delivered as whole rows or synapse by synapse.
-struct Delivered : test_support::SmallExpert {
-  SpikeRasterMonitor& exc_spikes = partition.monitor_spikes(exc);
-  SpikeRasterMonitor& input_spikes = partition.monitor_spikes(input);
-
+struct Delivered : test_support::WatchedSmallExpert {
   Delivered(const Dense& connectivity, PreTermSign sign, bool whole_rows)
-      : SmallExpert({.dt_ms = kDt, .seed = 5, .max_delay_ms = 4.0}, connectivity, {.pre_sign = sign}) {
+      : WatchedSmallExpert({.dt_ms = kDt, .seed = 5, .max_delay_ms = 4.0}, connectivity, {.pre_sign = sign}) {
     plastic.set_whole_row_delivery(whole_rows);
   }
 
@@ -46,25 +44,13 @@ struct Delivered : test_support::SmallExpert {
   void run(bool step_by_step) {
     std::vector<float> rates(kInputs);
     for (Index i = 0; i < kInputs; ++i) rates[i] = 40.f + float(i % 9) * 6.f;
-    const std::vector<Step> toggles{7, 13, 14, 150, 333, 334, 335, 520, 600, 800};  // 600: input off
-    for (int presentation = 0; presentation < 4; ++presentation) {
-      normalise_incoming(plastic.matrix(), 40.0);
-      input.state().set_rates(rates);
-      bool learning = presentation != 2;  // one presentation starts with learning off
-      Step s = 0;
-      for (Step toggle : toggles) {
-        partition.set_learning(learning);
-        if (step_by_step)
-          for (; s < toggle; ++s) partition.step();
-        else
-          partition.run_steps(toggle - std::exchange(s, toggle));
-        if (toggle == 600)
-          input.state().set_all(0.f);
-        else
-          learning = !learning;
-      }
-      std::rotate(rates.begin(), rates.begin() + 5, rates.end());
-    }
+    test_support::run_toggled(*this,
+                              {.rates = rates,
+                               .toggles = {7, 13, 14, 150, 333, 334, 335, 520, 600, 800},
+                               .input_off = 600,
+                               .starts_with_learning_off = 2,
+                               .rotate_by = 5},
+                              step_by_step);
   }
 };
 
@@ -83,25 +69,7 @@ TEST_P(WholeRowDelivery, GivesTheBitsOfTheSynapseBySynapsePath) {
   EXPECT_TRUE(rows.plastic.rule().defers_post_to_rows());
   EXPECT_FALSE(synapses.plastic.rule().defers_post_to_rows());
 
-  ASSERT_EQ(rows.input_spikes.events(), synapses.input_spikes.events());
-  ASSERT_GT(rows.exc_spikes.events().size(), 50u) << "the test needs post-synaptic spikes for STDP";
-  EXPECT_EQ(rows.exc_spikes.events(), synapses.exc_spikes.events());
-  EXPECT_EQ(float_bits(rows.plastic.matrix().weights()), float_bits(synapses.plastic.matrix().weights()));
-  EXPECT_EQ(rows.plastic.events(), synapses.plastic.events());
-  EXPECT_GT(rows.plastic.events(), 0u);
-  const Step now = rows.partition.now();
-  for (std::uint32_t k = 0; k < rows.plastic.matrix().size(); ++k)
-    ASSERT_EQ(rows.plastic.rule().pre_trace(rows.plastic.matrix(), k, now),
-              synapses.plastic.rule().pre_trace(synapses.plastic.matrix(), k, now)) << "synapse " << k;
-  for (Index j = 0; j < kNeurons; ++j) {
-    EXPECT_EQ(rows.exc.state().v[j], synapses.exc.state().v[j]) << "neuron " << j;
-    EXPECT_EQ(rows.exc.state().ge[j], synapses.exc.state().ge[j]) << "neuron " << j;
-  }
-  // And learning changed the weights: the comparison is not of two untouched matrices.
-  float largest_change = 0.f;
-  for (std::uint32_t k = 0; k < untrained.size(); ++k)
-    largest_change = std::max(largest_change, std::abs(rows.plastic.matrix().weights()[k] - untrained.weights()[k]));
-  EXPECT_GT(largest_change, 1e-3f);
+  test_support::expect_same_learning(rows, synapses, 50, untrained);
 }
 
 INSTANTIATE_TEST_SUITE_P(PreTermAndRuns, WholeRowDelivery,

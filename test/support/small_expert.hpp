@@ -3,7 +3,10 @@
 // bit: 64 Poisson inputs -> 16 adaptive conductance LIF neurons <-> 16 LIF neurons (one to one
 // excitation, lateral inhibition), trace STDP on the input projection.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "neuroshard/models/all.hpp"
 
@@ -43,5 +46,40 @@ struct SmallExpert {
     partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
   }
 };
+
+// Presentations that switch learning while spikes are in flight, for tests that compare two
+// delivery paths: each presentation normalises the input weights, shows `rates`, and toggles
+// learning at each of `toggles` (the input turns off at `input_off` instead), stepped one step a
+// call or run from one toggle to the next; the rates rotate by `rotate_by` between presentations.
+struct ToggledPresentations {
+  std::vector<float> rates;
+  std::vector<Step> toggles;
+  Step input_off;
+  int presentations = 4;
+  int starts_with_learning_off = 1;  // the index of the presentation that starts with learning off
+  std::ptrdiff_t rotate_by = 3;
+  double normalise_to = 40.0;
+};
+
+inline void run_toggled(SmallExpert& expert, ToggledPresentations schedule, bool step_by_step) {
+  for (int presentation = 0; presentation < schedule.presentations; ++presentation) {
+    models::normalise_incoming(expert.plastic.matrix(), schedule.normalise_to);
+    expert.input.state().set_rates(schedule.rates);
+    bool learning = presentation != schedule.starts_with_learning_off;
+    Step s = 0;
+    for (Step toggle : schedule.toggles) {
+      expert.partition.set_learning(learning);
+      if (step_by_step)
+        for (; s < toggle; ++s) expert.partition.step();
+      else
+        expert.partition.run_steps(toggle - std::exchange(s, toggle));
+      if (toggle == schedule.input_off)
+        expert.input.state().set_all(0.f);
+      else
+        learning = !learning;
+    }
+    std::rotate(schedule.rates.begin(), schedule.rates.begin() + schedule.rotate_by, schedule.rates.end());
+  }
+}
 
 }  // namespace neuroshard::test_support
