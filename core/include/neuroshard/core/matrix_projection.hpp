@@ -195,8 +195,10 @@ class MatrixProjection final : public ProjectionBase {
     Step group_at_zero;
     Step emitted;
     Step told;
-    Index source;
   };
+  Index source_of(const InFlight& spike) const {
+    return static_cast<Index>((spike.group_at_zero + spike.emitted) / (matrix_.max_delay_steps() + 1));
+  }
 
   // Delivery semantics, identical in both modes: the arrivals of one step at one target are
   // summed in emission order (oldest spike first, then the order of the source's spike list,
@@ -275,7 +277,7 @@ class MatrixProjection final : public ProjectionBase {
       ranges_.clear();
       logged_ = 0;
       for (std::size_t i = in_flight_head_; i < in_flight_.size(); ++i)
-        deliver_range(in_flight_[i].source, in_flight_[i].emitted, now);
+        deliver_range(source_of(in_flight_[i]), in_flight_[i].emitted, now);
     } else {
       for (Index s : source_.spikes()) deliver_range(s, now, now);
     }
@@ -592,7 +594,7 @@ class MatrixProjection final : public ProjectionBase {
   // Spikes emitted at `emitted` whose arrivals from step `from` on are delivered in learning mode.
   void add_in_flight(std::span<const Index> spikes, Step emitted, Step from) {
     const Step stride = matrix_.max_delay_steps() + 1;
-    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted, from - emitted, s});
+    for (Index s : spikes) in_flight_.push_back({static_cast<Step>(s) * stride - emitted, emitted, from - emitted});
   }
 
   // Hands the pending arrivals from one delivery mode to the other at the start of step `now`.
