@@ -326,14 +326,19 @@ class MatrixProjection final : public ProjectionBase {
       rule_.on_post(matrix_, j, t);
       return;
     }
-    affected_.clear();
-    const auto column = matrix_.column(j);
-    const std::uint16_t* delay = matrix_.delays().data();
+    // A range holds its spike's arrivals from its first step (at most t) to the batch's end, so
+    // the synapse onto j is affected when it arrives after t. Without a branch: about a third are.
+    const std::uint32_t* __restrict column = matrix_.column(j).data();
+    const std::uint16_t* __restrict delay = column_delay_.data() + static_cast<std::size_t>(j) * matrix_.sources();
+    affected_.resize(ranges_.size());
+    std::size_t count = 0;
     for (const BatchRange& r : ranges_) {
+      const Step arrival = r.emitted + delay[r.source];
       const std::uint32_t k = column[r.source];  // the source's one synapse onto j
-      if (k < r.first || k >= r.last || r.emitted + delay[k] <= t) continue;
-      affected_.push_back({k, r.logged + (k - r.first), static_cast<std::uint32_t>(r.emitted + delay[k] - batch_begin_)});
+      affected_[count] = {k, r.logged + (k - r.first), static_cast<std::uint32_t>(arrival - batch_begin_)};
+      count += static_cast<std::size_t>(arrival > t && arrival < batch_end_);
     }
+    affected_.resize(count);
     float* weight = matrix_.weights().data();
     for (auto a = affected_.rbegin(); a != affected_.rend(); ++a) weight[a->synapse] = log_[a->logged];
     rule_.on_post(matrix_, j, t);
@@ -682,6 +687,11 @@ class MatrixProjection final : public ProjectionBase {
     for (std::uint32_t k = 0; k < matrix_.size(); ++k)
       batch_offset_[k] = static_cast<std::uint16_t>(matrix_.delay(k) * n + matrix_.target(k));
     batch_sums_.assign(static_cast<std::size_t>(kBatchSteps) * n, 0.f);
+    column_delay_.resize(matrix_.size());
+    for (Index j = 0; j < n; ++j) {
+      const auto column = matrix_.column(j);
+      for (Index s = 0; s < matrix_.sources(); ++s) column_delay_[j * matrix_.sources() + s] = matrix_.delay(column[s]);
+    }
   }
 
   // Steps a batch: 8, 16, 32, 64, 128 measured, 32 the fastest on a training block (its sums
@@ -718,6 +728,7 @@ class MatrixProjection final : public ProjectionBase {
   bool batched_learning_ = batchable_;
   std::vector<std::uint16_t> batch_offset_;  // per synapse: delay x targets + target
   std::vector<float> batch_sums_;            // per step of the batch and target
+  std::vector<std::uint16_t> column_delay_;  // per target and source: the delay (a column in one cache line or two)
   TargetIncrements increments_{};
   Step batch_begin_ = 0, batch_end_ = kNotYet, batch_length_ = kBatchSteps;
   std::vector<BatchRange> ranges_;  // the batch's deliveries, in order

@@ -203,13 +203,17 @@ class TraceStdp {
   // Deferred updates kept before they are applied all at once.
   static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
 
-  // Target j's batch increments from slot `from` on.
+  // Target j's batch increments from slot `from` on: consecutive entries of the table, from the
+  // steps since its last spike on, then the table's final zero.
   void refresh_batch(Index j, Step from) {
     const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
     const std::size_t n = last_post_.size();
-    for (Step slot = from; slot < batch_steps_; ++slot)
-      batch_increment_[static_cast<std::size_t>(slot) * n + j] =
-          pre_increment_table_[static_cast<std::size_t>(std::min(batch_first_ + slot - last_post_[j], last_entry))];
+    const Step elapsed = batch_first_ + from - last_post_[j];  // at slot `from`, >= 0
+    const Step read = std::clamp<Step>(last_entry - elapsed, 0, batch_steps_ - from);
+    const float* __restrict entry = pre_increment_table_.data() + std::min(elapsed, last_entry);
+    float* __restrict out = batch_increment_.data() + static_cast<std::size_t>(from) * n + j;
+    for (Step i = 0; i < read; ++i) out[static_cast<std::size_t>(i) * n] = entry[i];
+    for (Step i = read; i < batch_steps_ - from; ++i) out[static_cast<std::size_t>(i) * n] = pre_increment_table_.back();
   }
 
   Step group_arrival_step(std::size_t g) const {
