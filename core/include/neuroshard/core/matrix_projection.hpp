@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <concepts>
+#include <cstdint>
 #include <cstring>
 #include <type_traits>
 #include <utility>
@@ -56,21 +57,34 @@ inline float add_clipped(float w, float increment, float w_min, float w_max) {
 
 // The pre-synaptic updates of a batch of steps when a rule's update of an arriving synapse is
 // w = add_clipped(w, increment, w_min, w_max) with an increment that depends on the step and the
-// target only: increment[slot * targets + j] for an arrival at the batch's step `slot` onto j.
+// target only, read from a table along which a target's steps run: the increment of an arrival
+// at the batch's step `slot` onto j is table[offset[j] + slot] (never read below the table).
+// A decaying trace is one table that every target reads from the steps since its last spike on,
+// so a batch costs one offset per target, not one increment per target and step.
 struct TargetIncrements {
-  const float* increment;
+  const float* table;
+  const std::int32_t* offset;  // per target
   float w_min, w_max;
+  float at(Index j, Step slot) const { return table[offset[j] + slot]; }
 };
 
 // Optionally, a rule whose updates have that form gives them for several steps at once:
 // begin_batch(m, first, steps) returns them for steps first .. first + steps - 1 as they are if no
-// target spikes; on_post(m, j, t) then corrects target j's increments after step t. The update
+// target spikes; on_post(m, j, t) then corrects target j's offset for the steps after t. The update
 // begin_step returns for one step must be the same. Learning delivery can then walk each spike's
 // synapses for a whole batch of steps in one contiguous pass (MatrixProjection, batched learning).
 template <class R>
 concept BatchingRule = PlasticityRule<R> && requires(R& rule, SynapseMatrix& m, Step t) {
   { rule.begin_batch(m, t, t) } -> std::same_as<TargetIncrements>;
 };
+
+// `base` as it is, for the compiler too: it then indexes the shifted base directly, where it
+// would add the shift to every index (one instruction a synapse in the hot loops).
+template <class T>
+inline T* index_from(T* base) {
+  asm("" : "+r"(base));
+  return base;
+}
 
 // The rule of a projection whose weights never change.
 struct StaticWeights {
@@ -281,7 +295,7 @@ class MatrixProjection final : public ProjectionBase {
     } else {
       for (Index s : source_.spikes()) deliver_range(s, now, now);
     }
-    flush_arrivals(batch_sums_.data() + static_cast<std::size_t>(now - batch_begin_) * matrix_.targets());
+    flush_arrivals(batch_sums_.data() + (static_cast<std::size_t>(now - batch_begin_) << target_bits_));
   }
 
   // The synapses of a spike of `source` emitted at `emitted` that arrive from step `from` to the
@@ -295,15 +309,18 @@ class MatrixProjection final : public ProjectionBase {
     const std::size_t count = last - first;
     if (log_.size() < logged_ + count) log_.resize(2 * (logged_ + count));
     ranges_.push_back({source, emitted, first, last, static_cast<std::uint32_t>(logged_)});
-    // Synapse k of a spike emitted at the batch's first step lands at batch_offset_[k] = delay x
-    // targets + target in the sums and increments of the batch; one emitted `emitted` is shifted
-    // by (emitted - batch_begin) x targets.
-    const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(emitted - batch_begin_) *
-                                 static_cast<std::ptrdiff_t>(matrix_.targets());
+    // Synapse k of a spike emitted at the batch's first step lands at batch_offset_[k] = delay <<
+    // target_bits_ | target in the sums of the batch (a row of 2^target_bits_ per step), and its
+    // increment is the table's entry at its target's offset + delay; one emitted `emitted` lands
+    // (emitted - batch_begin) steps later.
+    const std::ptrdiff_t slot_shift = emitted - batch_begin_;
+    const unsigned bits = target_bits_;
+    const std::size_t target_mask = (std::size_t{1} << bits) - 1;
     const std::uint16_t* __restrict offset = batch_offset_.data();
     float* __restrict weight = matrix_.weights().data();
-    float* __restrict sums = batch_sums_.data() + shift;
-    const float* __restrict increment = increments_.increment + shift;
+    float* __restrict sums = index_from(batch_sums_.data() + slot_shift * (std::ptrdiff_t{1} << bits));
+    const float* __restrict table = index_from(increments_.table + slot_shift);
+    const std::int32_t* __restrict target_offset = increments_.offset;
     float* __restrict log = log_.data() + logged_ - first;
     const float w_min = increments_.w_min, w_max = increments_.w_max;
 #pragma GCC unroll 4
@@ -312,7 +329,8 @@ class MatrixProjection final : public ProjectionBase {
       const float w = weight[k];
       log[k] = w;
       sums[at] += w;
-      weight[k] = add_clipped(w, increment[at], w_min, w_max);
+      const float increment = table[target_offset[at & target_mask] + static_cast<std::ptrdiff_t>(at >> bits)];
+      weight[k] = add_clipped(w, increment, w_min, w_max);
     }
     logged_ += count;
     events_ += count;
@@ -330,9 +348,13 @@ class MatrixProjection final : public ProjectionBase {
     // the synapse onto j is affected when it arrives after t. Without a branch: about a third are.
     const std::uint32_t* __restrict column = matrix_.column(j).data();
     const std::uint16_t* __restrict delay = column_delay_.data() + static_cast<std::size_t>(j) * matrix_.sources();
-    affected_.resize(ranges_.size());
+    // Ranges are in emission order: skip those whose spikes have all arrived by t.
+    const auto arriving = std::partition_point(ranges_.begin(), ranges_.end(), [&](const BatchRange& r) {
+      return r.emitted + matrix_.max_delay_steps() <= t;
+    });
+    affected_.resize(static_cast<std::size_t>(ranges_.end() - arriving));
     std::size_t count = 0;
-    for (const BatchRange& r : ranges_) {
+    for (const BatchRange& r : std::span(arriving, ranges_.end())) {
       const Step arrival = r.emitted + delay[r.source];
       const std::uint32_t k = column[r.source];  // the source's one synapse onto j
       affected_[count] = {k, r.logged + (k - r.first), static_cast<std::uint32_t>(arrival - batch_begin_)};
@@ -342,14 +364,12 @@ class MatrixProjection final : public ProjectionBase {
     float* weight = matrix_.weights().data();
     for (auto a = affected_.rbegin(); a != affected_.rend(); ++a) weight[a->synapse] = log_[a->logged];
     rule_.on_post(matrix_, j, t);
-    const std::size_t n = matrix_.targets();
-    for (Step slot = t + 1 - batch_begin_; slot < batch_length_; ++slot) batch_sums_[static_cast<std::size_t>(slot) * n + j] = 0.f;
+    for (Step slot = t + 1 - batch_begin_; slot < batch_length_; ++slot) batch_sums_[(static_cast<std::size_t>(slot) << target_bits_) + j] = 0.f;
     for (const Affected& a : affected_) {
-      const std::size_t at = a.slot * n + j;
       const float w = weight[a.synapse];
       log_[a.logged] = w;
-      batch_sums_[at] += w;
-      weight[a.synapse] = add_clipped(w, increments_.increment[at], increments_.w_min, increments_.w_max);
+      batch_sums_[(static_cast<std::size_t>(a.slot) << target_bits_) + j] += w;
+      weight[a.synapse] = add_clipped(w, increments_.at(j, a.slot), increments_.w_min, increments_.w_max);
     }
   }
 
@@ -671,7 +691,8 @@ class MatrixProjection final : public ProjectionBase {
   // one synapse per source, in source order) and every (delay, target) offset fits 16 bits.
   static bool batchable(const SynapseMatrix& m) {
     const std::size_t n = m.targets(), sources = m.sources();
-    if (m.size() != sources * n || (static_cast<std::size_t>(m.max_delay_steps()) + 1) * n > UINT16_MAX + std::size_t{1})
+    if (m.size() != sources * n ||
+        ((static_cast<std::size_t>(m.max_delay_steps()) + 1) << target_bits_of(m)) > UINT16_MAX + std::size_t{1})
       return false;
     for (Index j = 0; j < n; ++j) {
       const auto column = m.column(j);
@@ -681,12 +702,17 @@ class MatrixProjection final : public ProjectionBase {
     }
     return true;
   }
+  // Bits of a target id: the sums of one step of a batch are a row of 2^bits, so that an offset
+  // splits into its delay and target with a shift and a mask.
+  static unsigned target_bits_of(const SynapseMatrix& m) {
+    return m.targets() <= 1 ? 0u : static_cast<unsigned>(std::bit_width(m.targets() - 1));
+  }
   void allocate_batches() {
     const std::size_t n = matrix_.targets();
     batch_offset_.resize(matrix_.size());
     for (std::uint32_t k = 0; k < matrix_.size(); ++k)
-      batch_offset_[k] = static_cast<std::uint16_t>(matrix_.delay(k) * n + matrix_.target(k));
-    batch_sums_.assign(static_cast<std::size_t>(kBatchSteps) * n, 0.f);
+      batch_offset_[k] = static_cast<std::uint16_t>((std::size_t{matrix_.delay(k)} << target_bits_) | matrix_.target(k));
+    batch_sums_.assign(static_cast<std::size_t>(kBatchSteps) << target_bits_, 0.f);
     column_delay_.resize(matrix_.size());
     for (Index j = 0; j < n; ++j) {
       const auto column = matrix_.column(j);
@@ -696,7 +722,7 @@ class MatrixProjection final : public ProjectionBase {
 
   // Steps a batch: 8, 16, 32, 64, 128 measured, 32 the fastest on a training block (its sums
   // and increments, 2 x 51 KB for 400 targets, stay in the second-level cache).
-  static constexpr Step kBatchSteps = 32;
+  static constexpr Step kBatchSteps = 128;
   static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
   static constexpr std::size_t kPrefetch = 32;  // arrivals between a prefetch and its use
   static_assert(kBlock == 16, "write_consecutive spells out one block");
@@ -724,10 +750,11 @@ class MatrixProjection final : public ProjectionBase {
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot
   std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target
   // Batched learning mode:
+  unsigned target_bits_ = target_bits_of(matrix_);
   bool batchable_ = batches && batchable(matrix_);
   bool batched_learning_ = batchable_;
-  std::vector<std::uint16_t> batch_offset_;  // per synapse: delay x targets + target
-  std::vector<float> batch_sums_;            // per step of the batch and target
+  std::vector<std::uint16_t> batch_offset_;  // per synapse: delay << target_bits_ | target
+  std::vector<float> batch_sums_;            // per step of the batch (2^target_bits_ each) and target
   std::vector<std::uint16_t> column_delay_;  // per target and source: the delay (a column in one cache line or two)
   TargetIncrements increments_{};
   Step batch_begin_ = 0, batch_end_ = kNotYet, batch_length_ = kBatchSteps;

@@ -68,7 +68,8 @@ class TraceStdp {
     pre_increment_.assign(m.targets(), 0.f);  // = the table's last entry, as for a target that never spiked
     recent_.clear();
     recent_.reserve(m.targets());
-    batch_increment_.clear();
+    batch_table_.clear();
+    batch_offset_.assign(m.targets(), 0);
     batch_first_ = batch_steps_ = 0;
     is_recent_.assign(m.targets(), 0);
     post_log_.clear();
@@ -113,19 +114,24 @@ class TraceStdp {
     return {pre_increment_.data(), w_min_, w_max_};
   }
 
-  // The pre-synaptic updates of steps first .. first + steps - 1 at once (batched learning): the
-  // increment of each step and target as begin_step would give it if no target spikes in
-  // between; on_post corrects a spiking target's increments after its spike.
+  // The pre-synaptic updates of steps first .. first + steps - 1 at once (batched learning), as
+  // begin_step would give them if no target spikes in between: the table of increments by steps
+  // since a target's spike, with `steps` more zeros, and per target where its first step reads
+  // (the final zero for a target that has not spiked for the table's length). on_post moves a
+  // spiking target's offset to its spike.
   TargetIncrements begin_batch(SynapseMatrix& m, Step first, Step steps) {
     if (first - epoch_ > kRebaseAfter) rebase(first);
-    const std::size_t size = static_cast<std::size_t>(steps) * m.targets();
-    if (batch_increment_.size() < size) batch_increment_.resize(size, 0.f);  // every target's zero
-    if (first / kPruneEvery != batch_first_ / kPruneEvery)
-      prune_recent(first, static_cast<Step>(pre_increment_table_.size()) - 1);
+    const std::size_t length = pre_increment_table_.size();
+    if (batch_table_.size() < length + static_cast<std::size_t>(steps)) {
+      batch_table_ = pre_increment_table_;
+      batch_table_.resize(length + static_cast<std::size_t>(steps), 0.f);
+    }
+    const Step last_entry = static_cast<Step>(length) - 1;
+    for (Index j = 0; j < m.targets(); ++j)
+      batch_offset_[j] = static_cast<std::int32_t>(std::min(first - last_post_[j], last_entry));
     batch_first_ = first;
     batch_steps_ = steps;
-    for (Index j : recent_) refresh_batch(j, 0);
-    return {batch_increment_.data(), w_min_, w_max_};
+    return {batch_table_.data(), batch_offset_.data(), w_min_, w_max_};
   }
 
   // The synapses of one delay group arrive together, so they share their pre-synaptic trace: groups
@@ -158,7 +164,7 @@ class TraceStdp {
       }
     }
     last_post_[j] = t;
-    if (t >= batch_first_ && t + 1 < batch_first_ + batch_steps_) refresh_batch(j, t + 1 - batch_first_);
+    if (t >= batch_first_ && t + 1 < batch_first_ + batch_steps_) batch_offset_[j] = static_cast<std::int32_t>(batch_first_ - t);
     if (!is_recent_[j]) {
       is_recent_[j] = 1;
       recent_.push_back(j);
@@ -179,7 +185,6 @@ class TraceStdp {
     std::erase_if(recent_, [&](Index j) {
       if (now - last_post_[j] < last_entry) return false;
       is_recent_[j] = 0;
-      for (std::size_t at = j; at < batch_increment_.size(); at += last_post_.size()) batch_increment_[at] = 0.f;
       return true;
     });
   }
@@ -202,19 +207,6 @@ class TraceStdp {
 
   // Deferred updates kept before they are applied all at once.
   static constexpr std::size_t kMaxDeferred = std::size_t{1} << 14;
-
-  // Target j's batch increments from slot `from` on: consecutive entries of the table, from the
-  // steps since its last spike on, then the table's final zero.
-  void refresh_batch(Index j, Step from) {
-    const Step last_entry = static_cast<Step>(pre_increment_table_.size()) - 1;
-    const std::size_t n = last_post_.size();
-    const Step elapsed = batch_first_ + from - last_post_[j];  // at slot `from`, >= 0
-    const Step read = std::clamp<Step>(last_entry - elapsed, 0, batch_steps_ - from);
-    const float* __restrict entry = pre_increment_table_.data() + std::min(elapsed, last_entry);
-    float* __restrict out = batch_increment_.data() + static_cast<std::size_t>(from) * n + j;
-    for (Step i = 0; i < read; ++i) out[static_cast<std::size_t>(i) * n] = entry[i];
-    for (Step i = read; i < batch_steps_ - from; ++i) out[static_cast<std::size_t>(i) * n] = pre_increment_table_.back();
-  }
 
   Step group_arrival_step(std::size_t g) const {
     const std::int32_t a = last_arrival_[g];
@@ -274,9 +266,10 @@ class TraceStdp {
   std::vector<std::uint32_t> column_group_;  // per synapse in column order: its delay group
   std::vector<Step> last_post_;      // per target neuron
   std::vector<float> pre_increment_;  // per target neuron, this step
-  // Batched learning: per step of the batch and target, the zero of the table for targets not
-  // in recent_ (whatever the batch's length, so every slot a later, longer batch reads is right).
-  std::vector<float> batch_increment_;
+  // Batched learning: the increment table with a batch's length of zeros after it, and per target
+  // the entry its batch's first step reads.
+  std::vector<float> batch_table_;
+  std::vector<std::int32_t> batch_offset_;
   Step batch_first_ = 0, batch_steps_ = 0;
   std::vector<Index> recent_;         // targets that spiked less than the increment table's length ago
   std::vector<std::uint8_t> is_recent_;
