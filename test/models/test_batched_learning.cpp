@@ -9,7 +9,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -73,7 +75,7 @@ TEST_P(BatchedLearning, GivesTheBitsOfTheStepByStepPath) {
   batched.run(step_by_step);
   stepped.run(step_by_step);
 
-  // Batches are 32 steps: most of the excitatory spikes fall inside one and are put right there.
+  // Batches are 128 steps: most of the excitatory spikes fall inside one and are put right there.
   test_support::expect_same_learning(batched, stepped, 100, untrained);
 }
 
@@ -106,6 +108,66 @@ TEST(BatchedLearning, IsChosenOnlyWhereEverySourceReachesEveryTargetOnce) {
   auto& dense = p.connect(source, target, "ge", Dense{w, delays}, TraceStdp{});
   p.run(1.0);
   EXPECT_THROW(dense.set_batched_learning(false), Error);  // after the first step
+}
+
+}  // namespace
+
+namespace {
+
+// The rule's side of batched learning: the increment a batch gives for each of its steps and
+// targets is the one begin_step gives at that step, for targets that never spiked, spiked long
+// ago, spiked just before the batch, and one that spikes inside it (on_post moves its offset).
+TEST(TraceStdpBatch, GivesTheIncrementsOfEachStep) {
+  std::vector<Synapse> synapses;
+  for (Index j = 0; j < 4; ++j) synapses.push_back({0, j, 0.5f, 0});
+  SynapseMatrix m(1, 4, synapses);
+  const TimeGrid time(kDt);
+  TraceStdp batched, stepped;
+  batched.attach(m, time);
+  stepped.attach(m, time);
+  for (TraceStdp* rule : {&batched, &stepped}) {
+    rule->on_post(m, 1, 100);    // long before the batch: its increment has decayed to zero
+    rule->on_post(m, 2, 19900);  // 100 steps before
+  }
+  constexpr Step kFirst = 20000, kSteps = 64, kSpike = kFirst + 23;
+  const TargetIncrements batch = batched.begin_batch(m, kFirst, kSteps);
+  std::vector<float> before_spike;  // target 3's, read before its spike corrects them
+  for (Step slot = 0; slot <= kSpike - kFirst; ++slot) before_spike.push_back(batch.at(3, slot));
+  batched.on_post(m, 3, kSpike);
+  for (Step slot = 0; slot < kSteps; ++slot) {
+    const Step step = kFirst + slot;
+    const float* expected = stepped.begin_step(m, StepContext{.step = step, .learning = true}).increment;
+    for (Index j = 0; j < 4; ++j) {
+      const float got = j == 3 && step <= kSpike ? before_spike[static_cast<std::size_t>(slot)] : batch.at(j, slot);
+      EXPECT_EQ(std::bit_cast<std::uint32_t>(got), std::bit_cast<std::uint32_t>(expected[j])) << "target " << j << ", slot " << slot;
+    }
+    if (step == kSpike) stepped.on_post(m, 3, kSpike);
+  }
+  EXPECT_EQ(batch.at(0, 0), 0.f);                    // never spiked
+  EXPECT_EQ(batch.at(1, kSteps - 1), 0.f);           // spiked 19,900 steps before
+  EXPECT_GT(batch.at(2, 0), batch.at(2, kSteps - 1));  // decaying from 100 steps after its spike
+  EXPECT_GT(batch.at(3, 24), 0.f);                   // the step after its spike in the batch
+}
+
+// Batched learning packs a synapse's delay and target into 16 bits (target ids take the bits
+// of the largest one): 600 targets leave 6 bits, delays up to 63 steps.
+TEST(BatchedLearning, NeedsTargetsAndDelaysInSixteenBits) {
+  Partition p({.dt_ms = kDt, .max_delay_ms = 12.0});
+  auto& source = p.add_population<PoissonSource>("source", 2);
+  auto& target = p.add_population<LifCond>("target", 600);
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Constant(2, 600, 0.5f);
+  Eigen::MatrixXf fits = Eigen::MatrixXf::Zero(2, 600), too_long = fits;
+  fits(1, 7) = 6.3f;       // 63 steps
+  too_long(1, 7) = 6.4f;   // 64 steps
+  EXPECT_TRUE(p.connect(source, target, "ge", Dense{w, fits}, TraceStdp{}).batches_learning());
+  auto& refused = p.connect(source, target, "ge", Dense{w, too_long}, TraceStdp{});
+  EXPECT_FALSE(refused.batches_learning());
+  try {
+    refused.set_batched_learning(true);
+    FAIL() << "batched learning accepted with 10 target bits and 7 delay bits";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("16 bits"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -145,8 +145,9 @@ class MatrixProjection final : public ProjectionBase {
                      target_.name());
     if (on && !(batches && batchable_))
       fail_parameter("projection {} -> {}: batched learning needs a rule with per-target increments and every "
-                     "source connected to every target once, with (max delay steps + 1) x targets at most 2^16", source_.name(),
-                     target_.name());
+                     "source connected to every target once, with the largest target id and delay in steps in 16 bits "
+                     "together ({} targets, delays up to {} steps)",
+                     source_.name(), target_.name(), matrix_.targets(), matrix_.max_delay_steps());
     batched_learning_ = on;
   }
 
