@@ -721,8 +721,9 @@ class MatrixProjection final : public ProjectionBase {
     }
   }
 
-  // Steps a batch: 8, 16, 32, 64, 128 measured, 32 the fastest on a training block (its sums
-  // and increments, 2 x 51 KB for 400 targets, stay in the second-level cache).
+  // Steps a batch: 32, 64, 128 and 256 measured with the increments as one table, 128 the fastest
+  // on training presentations and blocks (half the ranges of 32; its sums are 256 KB for 400
+  // targets, rows of 512).
   static constexpr Step kBatchSteps = 128;
   static constexpr std::uint32_t kBlock = 16;  // ids written per delay group before its size is looked at
   static constexpr std::size_t kPrefetch = 32;  // arrivals between a prefetch and its use
@@ -756,7 +757,7 @@ class MatrixProjection final : public ProjectionBase {
   bool batched_learning_ = batchable_;
   std::vector<std::uint16_t> batch_offset_;  // per synapse: delay << target_bits_ | target
   std::vector<float> batch_sums_;            // per step of the batch (2^target_bits_ each) and target
-  std::vector<std::uint16_t> column_delay_;  // per target and source: the delay (a column in one cache line or two)
+  std::vector<std::uint16_t> column_delay_;  // per target and source: the delay (a target's column contiguous)
   TargetIncrements increments_{};
   Step batch_begin_ = 0, batch_end_ = kNotYet, batch_length_ = kBatchSteps;
   std::vector<BatchRange> ranges_;  // the batch's deliveries, in order
