@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/error_message.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
@@ -37,17 +38,7 @@ class TemporaryFolder {
   fs::path path_;
 };
 
-// Runs call, which must throw E, and returns the message.
-template <class E, class Call>
-std::string message_of(Call call) {
-  try {
-    call();
-  } catch (const E& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no exception was thrown";
-  return {};
-}
+using neuroshard::test_support::message_of;
 
 ens::PlaceImage read_fixture(const fs::path& file) {
   std::ifstream in(file);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/error_message.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/traverse.hpp"
@@ -34,16 +35,7 @@ class TemporaryFolder {
   fs::path path_;
 };
 
-template <class E, class Call>
-std::string message_of(Call call) {
-  try {
-    call();
-  } catch (const E& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no exception was thrown";
-  return {};
-}
+using neuroshard::test_support::message_of;
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

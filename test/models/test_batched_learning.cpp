@@ -5,6 +5,7 @@
 // than a batch), inputs fast enough that targets spike inside most batches, learning switched
 // while spikes are in flight, runs cut at odd steps, weight normalisation between presentations.
 // The two paths must give the same bits: every spike, weight, trace, membrane and the event count.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "../support/float_bits.hpp"
+#include "../support/error_message.hpp"
 #include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
@@ -29,6 +31,9 @@ using namespace neuroshard;
 using namespace neuroshard::models;
 
 using neuroshard::test_support::float_bits;
+using neuroshard::test_support::message_of;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 using neuroshard::test_support::kDt;
 
 constexpr Index kInputs = test_support::SmallExpert::kInputs, kNeurons = test_support::SmallExpert::kNeurons;
@@ -98,13 +103,8 @@ TEST(BatchedLearning, IsChosenOnlyWhereEverySourceReachesEveryTargetOnce) {
   // A sparse projection: some source misses some target.
   auto& sparse = p.connect(source, target, "ge", Sparse{{0, 1, 1, 2}, {1, 3}, {0.5f, 0.5f}, {1.0f, 2.0f}}, TraceStdp{});
   EXPECT_FALSE(sparse.batches_learning());
-  try {
-    sparse.set_batched_learning(true);
-    FAIL() << "batched learning accepted on a sparse projection";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("source -> target"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("every source connected to every target once"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(message_of<ParameterError>([&] { sparse.set_batched_learning(true); }),
+              AllOf(HasSubstr("source -> target"), HasSubstr("every source connected to every target once")));
   auto& dense = p.connect(source, target, "ge", Dense{w, delays}, TraceStdp{});
   p.run(1.0);
   EXPECT_THROW(dense.set_batched_learning(false), Error);  // after the first step
@@ -162,12 +162,7 @@ TEST(BatchedLearning, NeedsTargetsAndDelaysInSixteenBits) {
   EXPECT_TRUE(p.connect(source, target, "ge", Dense{w, fits}, TraceStdp{}).batches_learning());
   auto& refused = p.connect(source, target, "ge", Dense{w, too_long}, TraceStdp{});
   EXPECT_FALSE(refused.batches_learning());
-  try {
-    refused.set_batched_learning(true);
-    FAIL() << "batched learning accepted with 10 target bits and 7 delay bits";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("16 bits"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(message_of<ParameterError>([&] { refused.set_batched_learning(true); }), HasSubstr("16 bits"));
 }
 
 }  // namespace

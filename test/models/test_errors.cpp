@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/error_message.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace {
@@ -16,16 +17,7 @@ using namespace neuroshard::models;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-template <class Action>
-std::string parameter_error(Action&& action) {
-  try {
-    action();
-  } catch (const ParameterError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ParameterError";
-  return {};
-}
+using test_support::message_of;
 
 // A parameter, a way to set it on the model's Parameters, and bad values to try.
 template <class Model>
@@ -42,7 +34,7 @@ void expect_each_rejected(const std::vector<BadParameter<Model>>& cases) {
       typename Model::Parameters params;
       c.set(params, value);
       Partition p;
-      EXPECT_THAT(parameter_error([&] { p.add_population<Model>("pop", 3, params); }),
+      EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<Model>("pop", 3, params); }),
                   AllOf(HasSubstr(c.name), HasSubstr(printed), HasSubstr("'pop'"), HasSubstr(Model::name)))
           << c.name << " = " << value;
     }
@@ -92,7 +84,7 @@ TEST(ModelErrors, EulerTimeConstantShorterThanTheStep) {
   LifCond::Parameters p;
   p.tau_gi_ms = 0.05;  // dt = 0.1 ms
   Partition partition;
-  EXPECT_THAT(parameter_error([&] { partition.add_population<LifCond>("inh", 2, p); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, p); }),
               AllOf(HasSubstr("tau_gi_ms"), HasSubstr("0.05"), HasSubstr("dt = 0.1"), HasSubstr("Exponential")));
   p.conductances = Integration::Exponential;  // exact decay: fine
   EXPECT_NO_THROW(partition.add_population<LifCond>("inh", 2, p));
@@ -109,19 +101,19 @@ TEST(ModelErrors, StdpParameters) {
     for (const auto& [value, printed] : kNonPositive) {
       P p;
       set(p, value);
-      EXPECT_THAT(parameter_error([&] { TraceStdp rule(p); }), AllOf(HasSubstr(name), HasSubstr(printed)))
+      EXPECT_THAT(message_of<ParameterError>([&] { TraceStdp rule(p); }), AllOf(HasSubstr(name), HasSubstr(printed)))
           << name << " = " << value;
     }
   P p;
   p.nu_pre = -1e-4;
-  EXPECT_THAT(parameter_error([&] { TraceStdp rule(p); }), AllOf(HasSubstr("nu_pre"), HasSubstr("-0.0001")));
+  EXPECT_THAT(message_of<ParameterError>([&] { TraceStdp rule(p); }), AllOf(HasSubstr("nu_pre"), HasSubstr("-0.0001")));
   p = {};
   p.nu_post = -0.01;
-  EXPECT_THAT(parameter_error([&] { TraceStdp rule(p); }), AllOf(HasSubstr("nu_post"), HasSubstr("-0.01")));
+  EXPECT_THAT(message_of<ParameterError>([&] { TraceStdp rule(p); }), AllOf(HasSubstr("nu_post"), HasSubstr("-0.01")));
   p = {};
   p.w_min = 0.8;
   p.w_max = 0.2;
-  EXPECT_THAT(parameter_error([&] { TraceStdp rule(p); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { TraceStdp rule(p); }),
               AllOf(HasSubstr("w_min = 0.8"), HasSubstr("w_max = 0.2")));
 }
 
@@ -134,55 +126,55 @@ class ConnectivityErrors : public ::testing::Test {
 };
 
 TEST_F(ConnectivityErrors, DenseWeightsOfTheWrongShape) {
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(4, 3)}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(4, 3)}); }),
               AllOf(HasSubstr("weights"), HasSubstr("4x3"), HasSubstr("expected 3x4"), HasSubstr("source -> target")));
 }
 
 TEST_F(ConnectivityErrors, DenseDelaysOfTheWrongShape) {
-  EXPECT_THAT(parameter_error([&] {
+  EXPECT_THAT(message_of<ParameterError>([&] {
                 p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), Eigen::MatrixXf::Zero(3, 3)});
               }),
               AllOf(HasSubstr("delays_ms"), HasSubstr("3x3"), HasSubstr("expected 3x4")));
 }
 
 TEST_F(ConnectivityErrors, NegativeDelay) {
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), {}, -1.0}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), {}, -1.0}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-1")));
   Eigen::MatrixXf delays = Eigen::MatrixXf::Zero(3, 4);
   delays(2, 1) = -0.5f;
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), delays}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), delays}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-0.5")));
-  EXPECT_THAT(parameter_error([&] { p.connect(source, other, "ge", OneToOne{1.0f, -2.0}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, other, "ge", OneToOne{1.0f, -2.0}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-2")));
 }
 
 TEST_F(ConnectivityErrors, SparseArraysThatDisagree) {
   // row_offsets must have sources + 1 entries.
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2}, {0, 1}, {1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2}, {0, 1}, {1.f, 1.f}}); }),
               AllOf(HasSubstr("row_offsets"), HasSubstr("3 entries"), HasSubstr("expected 4")));
   // The last offset, the targets and the weights must agree.
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f}}); }),
               AllOf(HasSubstr("targets has 3"), HasSubstr("weights 2")));
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 5}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 5}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("ends at 5"), HasSubstr("targets has 3")));
   // Per-synapse delays, one per synapse.
-  EXPECT_THAT(parameter_error([&] {
+  EXPECT_THAT(message_of<ParameterError>([&] {
                 p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}, {0.f, 1.f}});
               }),
               AllOf(HasSubstr("delays_ms has 2"), HasSubstr("expected 3")));
   // Offsets must not decrease.
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Sparse{{0, 2, 1, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 2, 1, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("row_offsets"), HasSubstr("2 then 1")));
   // Targets must exist.
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 9, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 9, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("target 9"), HasSubstr("< 4")));
   EXPECT_TRUE(p.projections().empty());
 }
 
 TEST_F(ConnectivityErrors, UniformPatternsBetweenPopulationsOfDifferentSizes) {
-  EXPECT_THAT(parameter_error([&] { p.connect(source, target, "ge", OneToOne{1.0f}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", OneToOne{1.0f}); }),
               AllOf(HasSubstr("one-to-one"), HasSubstr("3 and 4"), HasSubstr("source -> target")));
-  EXPECT_THAT(parameter_error([&] { p.connect(target, source, "ge", AllToAllButSelf{1.0f}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(target, source, "ge", AllToAllButSelf{1.0f}); }),
               HasSubstr("all-to-all-but-self"));
   EXPECT_NO_THROW(p.connect(source, other, "ge", OneToOne{1.0f}));
 }
@@ -191,26 +183,26 @@ TEST(ModelErrors, PoissonRates) {
   Partition p;
   auto& input = p.add_population<PoissonSource>("input", 5);
   const std::vector<float> three(3, 10.f);
-  EXPECT_THAT(parameter_error([&] { input.state().set_rates(three); }), AllOf(HasSubstr("got 3"), HasSubstr("expected 5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(three); }), AllOf(HasSubstr("got 3"), HasSubstr("expected 5")));
   const std::vector<float> negative{1.f, 2.f, -2.5f, 4.f, 5.f};
-  EXPECT_THAT(parameter_error([&] { input.state().set_rates(negative); }), AllOf(HasSubstr("rate"), HasSubstr("-2.5")));
-  EXPECT_THAT(parameter_error([&] { p.add_population<PoissonSource>("bad", 2, {.initial_rate_hz = -1.0}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(negative); }), AllOf(HasSubstr("rate"), HasSubstr("-2.5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<PoissonSource>("bad", 2, {.initial_rate_hz = -1.0}); }),
               AllOf(HasSubstr("initial_rate_hz"), HasSubstr("-1"), HasSubstr("'bad'")));
 }
 
 TEST(ModelErrors, SpikeListSource) {
   Partition p;
-  EXPECT_THAT(parameter_error([&] { p.add_population<SpikeListSource>("early", 2, {{{-1.0, 0}}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<SpikeListSource>("early", 2, {{{-1.0, 0}}}); }),
               AllOf(HasSubstr("time_ms"), HasSubstr("-1")));
-  EXPECT_THAT(parameter_error([&] { p.add_population<SpikeListSource>("small", 2, {{{1.0, 5}}}); }),
+  EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<SpikeListSource>("small", 2, {{{1.0, 5}}}); }),
               AllOf(HasSubstr("index 5"), HasSubstr("< 2")));
 }
 
 TEST(ModelErrors, NormalisationTotal) {
   const std::vector<Synapse> synapses{{0, 0, 1.f, 0}};
   SynapseMatrix m(1, 1, synapses);
-  EXPECT_THAT(parameter_error([&] { normalise_incoming(m, -78); }), AllOf(HasSubstr("total"), HasSubstr("-78")));
-  EXPECT_THAT(parameter_error([&] { normalise_incoming(m, 0); }), AllOf(HasSubstr("total"), HasSubstr("got 0")));
+  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, -78); }), AllOf(HasSubstr("total"), HasSubstr("-78")));
+  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, 0); }), AllOf(HasSubstr("total"), HasSubstr("got 0")));
 }
 
 }  // namespace

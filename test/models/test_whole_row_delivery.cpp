@@ -3,6 +3,7 @@
 // LIF, trace STDP of both signs), learning switched on and off while spikes are in flight, weight
 // normalisation between presentations. The two paths must give the same bits: every spike, every
 // weight, every trace and the event count.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -16,6 +17,7 @@
 
 #include "../support/float_bits.hpp"
 #include "../support/input_probe.hpp"
+#include "../support/error_message.hpp"
 #include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
@@ -28,6 +30,8 @@ using namespace neuroshard::models;
 
 using neuroshard::test_support::float_bits;
 using neuroshard::test_support::kDt;
+using neuroshard::test_support::message_of;
+using ::testing::HasSubstr;
 
 constexpr Index kInputs = test_support::SmallExpert::kInputs, kNeurons = test_support::SmallExpert::kNeurons;
 
@@ -87,12 +91,7 @@ TEST(WholeRowDelivery, IsChosenOnlyForRowsOfEveryTargetWithOneDelay) {
   per_synapse(1, 2) = 0.5f;
   auto& mixed = p.connect(source, target, "ge", Dense{w, per_synapse}, TraceStdp{});
   EXPECT_FALSE(mixed.delivers_whole_rows());
-  try {
-    mixed.set_whole_row_delivery(true);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("one delay per source"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(message_of<ParameterError>([&] { mixed.set_whole_row_delivery(true); }), HasSubstr("one delay per source"));
   // Source 0 misses target 3: not a whole row.
   auto& sparse = p.connect(source, target, "ge", Sparse{{0, 3, 7, 11}, {0, 1, 2, 0, 1, 2, 3, 0, 1, 2, 3},
                                                         std::vector<float>(11, 0.5f)});
@@ -107,12 +106,7 @@ TEST(WholeRowDelivery, PathIsChosenBeforeTheFirstStep) {
   projection.set_whole_row_delivery(false);
   projection.set_whole_row_delivery(true);
   p.step();
-  try {
-    projection.set_whole_row_delivery(false);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("before the first step"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(message_of<ParameterError>([&] { projection.set_whole_row_delivery(false); }), HasSubstr("before the first step"));
 }
 
 }  // namespace
