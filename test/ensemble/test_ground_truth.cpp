@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 
@@ -70,13 +71,6 @@ TEST(GroundTruthLists, SortsDeduplicatesAndValidates) {
 
 class GroundTruthCsv : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() /
-              ("neuroshard_ground_truth_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::create_directories(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
-
   std::filesystem::path write(const std::string& name, const std::string& text) {
     const auto path = folder_ / name;
     std::ofstream(path) << text;
@@ -94,7 +88,8 @@ class GroundTruthCsv : public ::testing::Test {
     return {};
   }
 
-  std::filesystem::path folder_;
+  test_support::ScratchFolder scratch_{"ground-truth"};
+  const std::filesystem::path folder_ = scratch_.path();
 };
 
 TEST_F(GroundTruthCsv, ReadsZerosAndOnesWithBlanksAndATrailingNewline) {

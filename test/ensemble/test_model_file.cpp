@@ -5,7 +5,6 @@
 #include "neuroshard/ensemble/model_file.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstring>
@@ -15,6 +14,7 @@
 #include <random>
 #include <string>
 
+#include "../support/scratch_folder.hpp"
 #include "../support/crc32.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 
@@ -88,14 +88,6 @@ bool same_bits(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
 
 class ModelFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("neuroshard-model-file-" + std::to_string(::getpid()) + "-" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
   std::string read(const fs::path& file) const {
     std::ifstream in(file, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -124,7 +116,8 @@ class ModelFile : public ::testing::Test {
     return {};
   }
 
-  fs::path folder_;
+  test_support::ScratchFolder scratch_{"model-file"};
+  const fs::path folder_ = scratch_.path();
 };
 
 TEST_F(ModelFile, ExpertRoundTripIsBitForBit) {

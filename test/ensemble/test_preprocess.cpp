@@ -1,7 +1,6 @@
 // Pre-processing: patch normalisation against hand-worked values, the whole chain against
 // pixels computed by cv2 + numpy (test/fixtures/preprocess), and the errors a user can meet.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <string>
 
 #include "../support/error_message.hpp"
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
@@ -23,22 +23,8 @@ namespace {
 const fs::path kData = NEUROSHARD_SHARED_DATA;
 const fs::path kFixtures = fs::path(NEUROSHARD_FIXTURES) / "preprocess";
 
-// A folder under the system temporary folder, removed with everything in it at scope exit.
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("neuroshard-preprocess-" + tag + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryFolder() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 using neuroshard::test_support::message_of;
+using neuroshard::test_support::ScratchFolder;
 
 ens::PlaceImage read_fixture(const fs::path& file) {
   std::ifstream in(file);
@@ -168,7 +154,7 @@ TEST(PreprocessImage, ReportsTheSourceSize) {
 }
 
 TEST(PreprocessImage, ErrorsNameTheFile) {
-  TemporaryFolder folder("errors");
+  ScratchFolder folder("preprocess-errors");
   const fs::path missing = folder.path() / "images-00001.png";
   EXPECT_NE(message_of<ens::DataError>([&] { ens::preprocess_image(missing); }).find(missing.string()),
             std::string::npos);

@@ -1,10 +1,10 @@
 // Protocol configurations: every field read and validated, every mistake a user can make answered
 // by a ConfigError that names the file and the field, in TOML and JSON alike; the shipped
 // configurations load.
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -557,12 +557,8 @@ TEST(ProtocolConfig, UnknownFormatIsRefused) {
 
 class ConfigFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("neuroshard-config-" + std::to_string(::getpid()));
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  fs::path folder_;
+  test_support::ScratchFolder scratch_{"config"};
+  const fs::path folder_ = scratch_.path();
 };
 
 TEST_F(ConfigFile, LoadsByExtensionAndResolvesTheRootBesideTheFile) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 
@@ -100,13 +101,8 @@ std::vector<MethodResult> example_results() {
 
 class Report : public ::testing::Test {
  protected:
-  void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() /
-              ("neuroshard_report_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(folder_);
-  }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
-  std::filesystem::path folder_;
+  test_support::ScratchFolder scratch_{"report"};
+  const std::filesystem::path folder_ = scratch_.path() / "report";  // not there yet: write_report makes it
 };
 
 TEST_F(Report, WritesEveryFileAndNoTemporaryOnes) {

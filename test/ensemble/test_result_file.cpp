@@ -4,13 +4,13 @@
 #include "neuroshard/ensemble/result_file.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 
+#include "../support/scratch_folder.hpp"
 #include "../support/crc32.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/ground_truth.hpp"
@@ -46,15 +46,10 @@ std::pair<std::string, std::string> stored_and_recomputed(std::string text) {
 class ResultFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("neuroshard-result-file-" + std::to_string(::getpid()) + "-" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
     write_report(folder_, two_results());
-    file_ = folder_ / "results.json";
     std::ifstream in(file_, std::ios::binary);
     text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  void TearDown() override { fs::remove_all(folder_); }
 
   void rewrite(const std::string& text) const { std::ofstream(file_, std::ios::binary | std::ios::trunc) << text; }
   std::string error() const {
@@ -67,7 +62,8 @@ class ResultFile : public ::testing::Test {
     return {};
   }
 
-  fs::path folder_, file_;
+  test_support::ScratchFolder scratch_{"result-file"};
+  const fs::path folder_ = scratch_.path() / "report", file_ = folder_ / "results.json";
   std::string text_;
 };
 

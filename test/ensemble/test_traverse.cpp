@@ -1,12 +1,12 @@
 // Traverses: building them from folders and lists, the Nordland frame filter, aligning seasons,
 // loading their images, and the errors a user can meet, each of which must name the file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <string>
 
 #include "../support/error_message.hpp"
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/traverse.hpp"
@@ -21,21 +21,8 @@ const fs::path kData = NEUROSHARD_SHARED_DATA;
 const fs::path kNordland = kData / "nordland";
 const fs::path kFilter = kNordland / "vprsnn_frame_filter.txt";
 
-class TemporaryFolder {
- public:
-  explicit TemporaryFolder(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("neuroshard-traverse-" + tag + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryFolder() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 using neuroshard::test_support::message_of;
+using neuroshard::test_support::ScratchFolder;
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -75,7 +62,7 @@ TEST(PlaceOrder, NumbersFirstThenName) {
 }
 
 TEST(TraverseFromFolder, MatchingFilesInFrameOrder) {
-  TemporaryFolder folder("order");
+  ScratchFolder folder("traverse-order");
   const fs::path summer = folder.path() / "summer";
   fs::create_directories(summer / "images-7.png");  // a folder, not an image
   for (const char* name : {"images-100.png", "images-9.png", "images-10.png", "notes.txt", "images-3.jpg"}) {
@@ -100,7 +87,7 @@ TEST(TraverseFromFolder, RealNordlandSeason) {
 }
 
 TEST(TraverseFromList, ResolvesRelativePathsAgainstTheListFolder) {
-  TemporaryFolder folder("list");
+  ScratchFolder folder("traverse-list");
   fs::create_directories(folder.path() / "frames");
   fs::create_directories(folder.path() / "lists");
   write_file(folder.path() / "frames" / "b.png", "x");
@@ -143,7 +130,7 @@ TEST(FrameFilter, NordlandSummerAndWinterShare2761Places) {
 }
 
 TEST(FrameFilter, KeepsListedFramesInFrameOrder) {
-  TemporaryFolder folder("filter");
+  ScratchFolder folder("traverse-filter");
   for (const char* name : {"f-30.png", "f-10.png", "f-20.png"}) write_file(folder.path() / name, "x");
   const ens::Traverse traverse = ens::traverse_from_folder(folder.path(), "f-*.png");
   const fs::path filter = folder.path() / "filter.txt";
@@ -168,7 +155,7 @@ TEST(TraverseErrors, MissingFolderNamesIt) {
 }
 
 TEST(TraverseErrors, FolderWithoutMatchingImageNamesFolderAndPattern) {
-  TemporaryFolder folder("nomatch");
+  ScratchFolder folder("traverse-nomatch");
   write_file(folder.path() / "readme.txt", "x");
   const std::string message =
       message_of<ens::DataError>([&] { ens::traverse_from_folder(folder.path(), "images-*.png"); });
@@ -179,7 +166,7 @@ TEST(TraverseErrors, FolderWithoutMatchingImageNamesFolderAndPattern) {
 }
 
 TEST(TraverseErrors, ListNamingMissingFileNamesListLineAndFile) {
-  TemporaryFolder folder("listmissing");
+  ScratchFolder folder("traverse-listmissing");
   write_file(folder.path() / "present.png", "x");
   const fs::path list = folder.path() / "reference.txt";
   write_file(list, "# header\npresent.png\nabsent.png\n");
@@ -198,7 +185,7 @@ TEST(TraverseErrors, ListNamingMissingFileNamesListLineAndFile) {
 }
 
 TEST(TraverseErrors, EmptyPlaceSetAfterFilteringNamesTheFilter) {
-  TemporaryFolder folder("emptyfilter");
+  ScratchFolder folder("traverse-emptyfilter");
   const fs::path filter = folder.path() / "frame_filter.txt";
   write_file(filter, "images-99999.png\n");
   const ens::Traverse summer = ens::traverse_from_folder(kNordland / "summer", "images-*.png");
@@ -245,7 +232,7 @@ TEST(LoadImages, MixedSizesNameTheFileAndBothSizes) {
 }
 
 TEST(LoadImages, UnreadableFrameNamesIt) {
-  TemporaryFolder folder("badframe");
+  ScratchFolder folder("traverse-badframe");
   const fs::path broken = folder.path() / "images-00020.png";
   write_file(broken, "truncated");
   const ens::Traverse traverse{"t", folder.path(), {kNordland / "summer" / "images-00010.png", broken}};

@@ -12,10 +12,19 @@
 
 namespace {
 
+// Removed when the fuzzer exits: libFuzzer ends its runs with exit(), which runs static destructors.
+struct ScratchFile {
+  std::filesystem::path path;
+  ~ScratchFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+  }
+};
+
 const std::filesystem::path& scratch_file() {
-  static const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / ("neuroshard-fuzz-model-" + std::to_string(::getpid()) + ".nsx");
-  return file;
+  static const ScratchFile file{std::filesystem::temp_directory_path() /
+                                ("neuroshard-fuzz-model-" + std::to_string(::getpid()) + ".nsx")};
+  return file.path;
 }
 
 }  // namespace
