@@ -14,8 +14,8 @@
 #include <random>
 #include <string>
 
-#include "../support/scratch_folder.hpp"
 #include "../support/crc32.hpp"
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 
 namespace neuroshard::ensemble {

@@ -10,8 +10,8 @@
 #include <iterator>
 #include <string>
 
-#include "../support/scratch_folder.hpp"
 #include "../support/crc32.hpp"
+#include "../support/scratch_folder.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/ground_truth.hpp"
 
