@@ -75,9 +75,22 @@ const Case kCases[] = {
      {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true}, 2.0},
 };
 
+// The normalisation that starts every training presentation, alone: the reference expert's 784 x
+// 400 input weights (rows sorted by delay, so the path for any synapse order), after training on
+// one image so that the weights are not all alike.
+void normalise(benchmark::State& state) {
+  neuroshard::bench::ReferenceExpert expert;
+  expert.present(neuroshard::bench::nordland_rates(), true);
+  for (auto _ : state) neuroshard::models::normalise_incoming(expert.plastic.matrix(), 78.0);
+  state.counters["ns_per_synapse"] = benchmark::Counter(static_cast<double>(expert.plastic.matrix().size()) * 1e-9,
+                                                        benchmark::Counter::kIsIterationInvariantRate |
+                                                            benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::RegisterBenchmark("BM_NormaliseIncoming", normalise)->Unit(benchmark::kMicrosecond);
   for (const Case& c : kCases)
     benchmark::RegisterBenchmark(c.name, [&c](benchmark::State& state) {
       present(state, c.learning,
