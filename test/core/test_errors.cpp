@@ -19,9 +19,12 @@ using ::testing::HasSubstr;
 using test_support::message_of;
 
 TEST(EngineErrors, TimeStepMustBePositive) {
-  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = 0.0}); }), AllOf(HasSubstr("dt_ms"), HasSubstr("got 0")));
-  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = -0.1}); }), AllOf(HasSubstr("dt_ms"), HasSubstr("-0.1")));
-  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = std::nan("")}); }), AllOf(HasSubstr("dt_ms"), HasSubstr("nan")));
+  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = 0.0}); }),
+              AllOf(HasSubstr("dt_ms"), HasSubstr("got 0")));
+  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = -0.1}); }),
+              AllOf(HasSubstr("dt_ms"), HasSubstr("-0.1")));
+  EXPECT_THAT(message_of<ParameterError>([] { Partition p({.dt_ms = std::nan("")}); }),
+              AllOf(HasSubstr("dt_ms"), HasSubstr("nan")));
   EXPECT_THAT(message_of<ParameterError>([] { TimeGrid t(-2.5); }), AllOf(HasSubstr("dt_ms"), HasSubstr("-2.5")));
 }
 
@@ -61,7 +64,8 @@ TEST(EngineErrors, UnknownInputPortNamesThePortAndTheKnownOnes) {
   auto& target = p.add_population<LifCond>("target", 2);
   EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "g_e", OneToOne{1.0f}); }),
               AllOf(HasSubstr("'g_e'"), HasSubstr("'target'"), HasSubstr("lif_cond"), HasSubstr("ge, gi")));
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "i_syn", Dense{Eigen::MatrixXf::Ones(2, 2)}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "i_syn", Dense{Eigen::MatrixXf::Ones(2, 2)}); }),
               HasSubstr("'i_syn'"));
   EXPECT_TRUE(p.projections().empty());
 }
@@ -93,9 +97,11 @@ TEST(EngineErrors, ProjectionAcrossPartitions) {
 
 TEST(EngineErrors, SynapseMatrixIndicesOutOfRange) {
   const std::vector<Synapse> bad_source{{0, 1, 1.f, 0}, {3, 0, 1.f, 0}};
-  EXPECT_THAT(message_of<ParameterError>([&] { SynapseMatrix(3, 2, bad_source); }), AllOf(HasSubstr("source 3"), HasSubstr("< 3")));
+  EXPECT_THAT(message_of<ParameterError>([&] { SynapseMatrix(3, 2, bad_source); }),
+              AllOf(HasSubstr("source 3"), HasSubstr("< 3")));
   const std::vector<Synapse> bad_target{{0, 2, 1.f, 0}};
-  EXPECT_THAT(message_of<ParameterError>([&] { SynapseMatrix(3, 2, bad_target); }), AllOf(HasSubstr("target 2"), HasSubstr("< 2")));
+  EXPECT_THAT(message_of<ParameterError>([&] { SynapseMatrix(3, 2, bad_target); }),
+              AllOf(HasSubstr("target 2"), HasSubstr("< 2")));
 }
 
 TEST(EngineErrors, MatrixProjectionOfTheWrongShape) {
@@ -103,7 +109,8 @@ TEST(EngineErrors, MatrixProjectionOfTheWrongShape) {
   auto& source = p.add_population<SpikeListSource>("source", 3);
   auto& target = p.add_population<LifCond>("target", 2);
   const std::vector<Synapse> synapses{{0, 0, 1.f, 0}};
-  EXPECT_THAT(message_of<ParameterError>([&] { MatrixProjection<> projection(source, target, "ge", SynapseMatrix(2, 2, synapses)); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { MatrixProjection<> projection(source, target, "ge", SynapseMatrix(2, 2, synapses)); }),
               AllOf(HasSubstr("2x2"), HasSubstr("expected 3x2")));
 }
 

@@ -9,28 +9,20 @@
 #include <fstream>
 #include <string>
 
+#include "../support/removed_path.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/traverse.hpp"
 
 namespace {
 
-// Removed when the fuzzer exits: libFuzzer ends its runs with exit(), which runs static destructors.
-struct ScratchFolder {
-  std::filesystem::path path;
-  ~ScratchFolder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-};
-
 const std::filesystem::path& scratch_folder() {
-  static const ScratchFolder folder{[] {
+  static const neuroshard::test_support::RemovedPath folder{[] {
     const auto path = std::filesystem::temp_directory_path() / ("neuroshard-fuzz-list-" + std::to_string(::getpid()));
     std::filesystem::create_directories(path / "images");
     for (const char* name : {"a.jpg", "b.jpg", "images/0001.png", "images/0002.png"}) std::ofstream(path / name) << "x";
     return path;
   }()};
-  return folder.path;
+  return folder.path();
 }
 
 }  // namespace

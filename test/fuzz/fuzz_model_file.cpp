@@ -8,23 +8,15 @@
 #include <fstream>
 #include <string>
 
+#include "../support/removed_path.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 
 namespace {
 
-// Removed when the fuzzer exits: libFuzzer ends its runs with exit(), which runs static destructors.
-struct ScratchFile {
-  std::filesystem::path path;
-  ~ScratchFile() {
-    std::error_code ignored;
-    std::filesystem::remove(path, ignored);
-  }
-};
-
 const std::filesystem::path& scratch_file() {
-  static const ScratchFile file{std::filesystem::temp_directory_path() /
-                                ("neuroshard-fuzz-model-" + std::to_string(::getpid()) + ".nsx")};
-  return file.path;
+  static const neuroshard::test_support::RemovedPath file{
+      std::filesystem::temp_directory_path() / ("neuroshard-fuzz-model-" + std::to_string(::getpid()) + ".nsx")};
+  return file.path();
 }
 
 }  // namespace

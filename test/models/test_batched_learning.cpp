@@ -18,8 +18,8 @@
 #include <utility>
 #include <vector>
 
-#include "../support/float_bits.hpp"
 #include "../support/error_message.hpp"
+#include "../support/float_bits.hpp"
 #include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"

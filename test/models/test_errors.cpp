@@ -138,11 +138,13 @@ TEST_F(ConnectivityErrors, DenseDelaysOfTheWrongShape) {
 }
 
 TEST_F(ConnectivityErrors, NegativeDelay) {
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), {}, -1.0}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), {}, -1.0}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-1")));
   Eigen::MatrixXf delays = Eigen::MatrixXf::Zero(3, 4);
   delays(2, 1) = -0.5f;
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), delays}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), delays}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-0.5")));
   EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, other, "ge", OneToOne{1.0f, -2.0}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-2")));
@@ -150,12 +152,15 @@ TEST_F(ConnectivityErrors, NegativeDelay) {
 
 TEST_F(ConnectivityErrors, SparseArraysThatDisagree) {
   // row_offsets must have sources + 1 entries.
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2}, {0, 1}, {1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{0, 1, 2}, {0, 1}, {1.f, 1.f}}); }),
               AllOf(HasSubstr("row_offsets"), HasSubstr("3 entries"), HasSubstr("expected 4")));
   // The last offset, the targets and the weights must agree.
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f}}); }),
               AllOf(HasSubstr("targets has 3"), HasSubstr("weights 2")));
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 5}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 5}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("ends at 5"), HasSubstr("targets has 3")));
   // Per-synapse delays, one per synapse.
   EXPECT_THAT(message_of<ParameterError>([&] {
@@ -163,10 +168,12 @@ TEST_F(ConnectivityErrors, SparseArraysThatDisagree) {
               }),
               AllOf(HasSubstr("delays_ms has 2"), HasSubstr("expected 3")));
   // Offsets must not decrease.
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 2, 1, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{0, 2, 1, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("row_offsets"), HasSubstr("2 then 1")));
   // Targets must exist.
-  EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 9, 2}, {1.f, 1.f, 1.f}}); }),
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 9, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("target 9"), HasSubstr("< 4")));
   EXPECT_TRUE(p.projections().empty());
 }
@@ -183,9 +190,11 @@ TEST(ModelErrors, PoissonRates) {
   Partition p;
   auto& input = p.add_population<PoissonSource>("input", 5);
   const std::vector<float> three(3, 10.f);
-  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(three); }), AllOf(HasSubstr("got 3"), HasSubstr("expected 5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(three); }),
+              AllOf(HasSubstr("got 3"), HasSubstr("expected 5")));
   const std::vector<float> negative{1.f, 2.f, -2.5f, 4.f, 5.f};
-  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(negative); }), AllOf(HasSubstr("rate"), HasSubstr("-2.5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(negative); }),
+              AllOf(HasSubstr("rate"), HasSubstr("-2.5")));
   EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<PoissonSource>("bad", 2, {.initial_rate_hz = -1.0}); }),
               AllOf(HasSubstr("initial_rate_hz"), HasSubstr("-1"), HasSubstr("'bad'")));
 }
@@ -201,8 +210,10 @@ TEST(ModelErrors, SpikeListSource) {
 TEST(ModelErrors, NormalisationTotal) {
   const std::vector<Synapse> synapses{{0, 0, 1.f, 0}};
   SynapseMatrix m(1, 1, synapses);
-  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, -78); }), AllOf(HasSubstr("total"), HasSubstr("-78")));
-  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, 0); }), AllOf(HasSubstr("total"), HasSubstr("got 0")));
+  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, -78); }),
+              AllOf(HasSubstr("total"), HasSubstr("-78")));
+  EXPECT_THAT(message_of<ParameterError>([&] { normalise_incoming(m, 0); }),
+              AllOf(HasSubstr("total"), HasSubstr("got 0")));
 }
 
 }  // namespace

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
+#include "../support/error_message.hpp"
 #include "../support/float_bits.hpp"
 #include "../support/input_probe.hpp"
-#include "../support/error_message.hpp"
 #include "../support/same_learning.hpp"
 #include "../support/small_expert.hpp"
 #include "../support/time_step.hpp"
@@ -91,7 +91,8 @@ TEST(WholeRowDelivery, IsChosenOnlyForRowsOfEveryTargetWithOneDelay) {
   per_synapse(1, 2) = 0.5f;
   auto& mixed = p.connect(source, target, "ge", Dense{w, per_synapse}, TraceStdp{});
   EXPECT_FALSE(mixed.delivers_whole_rows());
-  EXPECT_THAT(message_of<ParameterError>([&] { mixed.set_whole_row_delivery(true); }), HasSubstr("one delay per source"));
+  EXPECT_THAT(message_of<ParameterError>([&] { mixed.set_whole_row_delivery(true); }),
+              HasSubstr("one delay per source"));
   // Source 0 misses target 3: not a whole row.
   auto& sparse = p.connect(source, target, "ge", Sparse{{0, 3, 7, 11}, {0, 1, 2, 0, 1, 2, 3, 0, 1, 2, 3},
                                                         std::vector<float>(11, 0.5f)});
@@ -106,7 +107,8 @@ TEST(WholeRowDelivery, PathIsChosenBeforeTheFirstStep) {
   projection.set_whole_row_delivery(false);
   projection.set_whole_row_delivery(true);
   p.step();
-  EXPECT_THAT(message_of<ParameterError>([&] { projection.set_whole_row_delivery(false); }), HasSubstr("before the first step"));
+  EXPECT_THAT(message_of<ParameterError>([&] { projection.set_whole_row_delivery(false); }),
+              HasSubstr("before the first step"));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 // An empty folder of a test's own under the system's temporary folder, removed with everything in
-// it when the test is done. Its name holds the tag, the process id and the running test's name,
-// so that tests of one program and programs run side by side by ctest never share one.
+// it when the test is done (a RemovedPath). Its name holds the tag, the process id and the running
+// test's name, so that tests of one program and programs run side by side by ctest never share one.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,22 +9,18 @@
 #include <string>
 #include <string_view>
 
+#include "removed_path.hpp"
+
 namespace neuroshard::test_support {
 
 class ScratchFolder {
  public:
-  explicit ScratchFolder(std::string_view tag) : path_(std::filesystem::temp_directory_path() / name(tag)) {
-    std::filesystem::remove_all(path_);  // left by a killed run of the same process id
-    std::filesystem::create_directories(path_);
+  explicit ScratchFolder(std::string_view tag) : folder_(std::filesystem::temp_directory_path() / name(tag)) {
+    std::filesystem::remove_all(path());  // left by a killed run of the same process id
+    std::filesystem::create_directories(path());
   }
-  ~ScratchFolder() {
-    std::error_code ignored;  // a destructor must not throw; what is left is in the temporary folder
-    std::filesystem::remove_all(path_, ignored);
-  }
-  ScratchFolder(const ScratchFolder&) = delete;
-  ScratchFolder& operator=(const ScratchFolder&) = delete;
 
-  const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& path() const { return folder_.path(); }
 
  private:
   static std::string name(std::string_view tag) {
@@ -36,7 +32,7 @@ class ScratchFolder {
     return name;
   }
 
-  std::filesystem::path path_;
+  RemovedPath folder_;
 };
 
 }  // namespace neuroshard::test_support
