@@ -17,7 +17,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
-#include "neuroshard/core/spike_collection.hpp"
+#include "neuroshard/hw/compartment_firing.hpp"
 
 namespace neuroshard::hw {
 
@@ -95,22 +95,11 @@ struct CurrentCompartment {
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    const float* __restrict v = s.v.data();
-    const float* __restrict threshold = s.threshold.data();
-    const std::int32_t* __restrict left = s.refractory_left.data();
-    const std::int32_t* __restrict since = s.since_spike.data();
-    collect_spikes(
-        s.v.size(),
-        [&](std::size_t i) { return (v[i] > threshold[i]) & (left[i] == 0) & (since[i] > c.holdoff_steps); },
-        spikes);
+    collect_compartment_spikes(s, c.holdoff_steps, spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    for (Index i : spiked) {
-      s.v[i] = 0.f;
-      s.refractory_left[i] = c.refractory_steps;
-      s.since_spike[i] = 0;
-    }
+    reset_compartments(s, 0.f, c.refractory_steps, spiked);
   }
 
   static float* port(State& s, std::size_t) { return s.input.data(); }

@@ -25,7 +25,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
-#include "neuroshard/core/spike_collection.hpp"
+#include "neuroshard/hw/compartment_firing.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 
 namespace neuroshard::hw {
@@ -136,22 +136,11 @@ struct FixedConductanceCompartment {
   }
 
   static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    const std::int32_t* __restrict v = s.v.data();
-    const std::int32_t* __restrict threshold = s.threshold.data();
-    const std::int32_t* __restrict left = s.refractory_left.data();
-    const std::int32_t* __restrict since = s.since_spike.data();
-    collect_spikes(
-        s.v.size(),
-        [&](std::size_t i) { return (v[i] > threshold[i]) & (left[i] == 0) & (since[i] > c.holdoff_steps); },
-        spikes);
+    collect_compartment_spikes(s, c.holdoff_steps, spikes);
   }
 
   static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    for (Index i : spiked) {
-      s.v[i] = c.v_reset;
-      s.refractory_left[i] = c.refractory_steps;
-      s.since_spike[i] = 0;
-    }
+    reset_compartments(s, c.v_reset, c.refractory_steps, spiked);
   }
 
   static float* port(State& s, std::size_t port) { return port == 0 ? s.float_e.data() : s.float_i.data(); }
