@@ -6,6 +6,12 @@
 
 namespace neuroshard {
 
+void require_equal_sizes(std::string_view pattern, const ProjectionSite& site) {
+  if (site.source.size() != site.target.size())
+    fail_parameter("projection {} -> {}: {} needs populations of equal size, got {} and {}", site.source.name(),
+                   site.target.name(), pattern, site.source.size(), site.target.size());
+}
+
 Partition::Partition(const PartitionConfig& config)
     : config_(config),
       time_(config.dt_ms),

@@ -146,12 +146,6 @@ struct AllButSelfPattern {
   }
 };
 
-void require_same_size(const char* pattern, const ProjectionSite& site) {
-  if (site.source.size() != site.target.size())
-    fail_parameter("projection {} -> {}: {} needs populations of equal size, got {} and {}", site.source.name(),
-                   site.target.name(), pattern, site.source.size(), site.target.size());
-}
-
 }  // namespace
 
 std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) const {
@@ -181,7 +175,7 @@ std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) co
 
 std::unique_ptr<ProjectionBase> FixedOneToOne::build(const ProjectionSite& site) const {
   std::int32_t* accumulator = accumulator_of(site);
-  require_same_size("one-to-one", site);
+  require_equal_sizes("one-to-one", site);
   require_exponent(site, exponent);
   require_mantissa(site, mantissa);
   return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),
@@ -190,7 +184,7 @@ std::unique_ptr<ProjectionBase> FixedOneToOne::build(const ProjectionSite& site)
 
 std::unique_ptr<ProjectionBase> FixedAllToAllButSelf::build(const ProjectionSite& site) const {
   std::int32_t* accumulator = accumulator_of(site);
-  require_same_size("all-to-all-but-self", site);
+  require_equal_sizes("all-to-all-but-self", site);
   require_exponent(site, exponent);
   require_mantissa(site, mantissa);
   return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),

@@ -59,12 +59,6 @@ struct AllButSelfPattern {
   }
 };
 
-void require_same_size(const char* pattern, const ProjectionSite& site) {
-  if (site.source.size() != site.target.size())
-    fail_parameter("projection {} -> {}: {} needs populations of equal size, got {} and {}", site.source.name(),
-                   site.target.name(), pattern, site.source.size(), site.target.size());
-}
-
 }  // namespace
 
 SynapseMatrix Dense::matrix(const ProjectionSite& site) const {
@@ -104,12 +98,12 @@ SynapseMatrix Sparse::matrix(const ProjectionSite& site) const {
 }
 
 std::unique_ptr<ProjectionBase> OneToOne::build(const ProjectionSite& site) const {
-  require_same_size("one-to-one", site);
+  require_equal_sizes("one-to-one", site);
   return std::make_unique<UniformProjection<OneToOnePattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
 }
 
 std::unique_ptr<ProjectionBase> AllToAllButSelf::build(const ProjectionSite& site) const {
-  require_same_size("all-to-all-but-self", site);
+  require_equal_sizes("all-to-all-but-self", site);
   return std::make_unique<UniformProjection<AllButSelfPattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
 }
 

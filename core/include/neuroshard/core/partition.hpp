@@ -38,6 +38,10 @@ struct ProjectionSite {
   RandomStream& rng;
 };
 
+// Refuses a site whose two populations differ in size, naming both, for connectivity that pairs
+// source i with target i (`pattern` names it in the message).
+void require_equal_sizes(std::string_view pattern, const ProjectionSite& site);
+
 template <class Spec, class... Rule>
 concept ConnectivitySpec = requires(const Spec& spec, const ProjectionSite& site, Rule&&... rule) {
   { spec.build(site, std::forward<Rule>(rule)...) };
