@@ -437,7 +437,8 @@ std::string predictions_csv(std::span<const MethodResult> results) {
       fail_parameter("predictions: method '{}' has {} queries, '{}' has {}", result.method,
                      result.evaluation.predictions.size(), results.front().method,
                      results.front().evaluation.predictions.size());
-    csv += "," + csv_field(result.method);
+    csv += ',';
+    csv += csv_field(result.method);
   }
   csv += "\n";
   for (std::size_t q = 0; q < results.front().evaluation.predictions.size(); ++q) {

@@ -71,7 +71,9 @@ TEST(RankedPlaces, KeepsTheDepthBestOfManyPlaces) {
     const std::size_t last_place = r.places_of(q).back();
     for (std::size_t p = 0; p < 200; ++p) {
       const bool kept = std::find(r.places_of(q).begin(), r.places_of(q).end(), p) != r.places_of(q).end();
-      if (!kept) EXPECT_TRUE(scores(q, p) < last_score || (scores(q, p) == last_score && p > last_place)) << q << " " << p;
+      if (!kept) {
+        EXPECT_TRUE(scores(q, p) < last_score || (scores(q, p) == last_score && p > last_place)) << q << " " << p;
+      }
     }
   }
 }
@@ -199,7 +201,9 @@ TEST(ExpertPlacement, EveryRanksWorkIsWithinOneExpertOfItsShare) {
     const std::vector<int> rank = place_experts(work, ranks);
     std::vector<double> load(static_cast<std::size_t>(ranks), 0.0);
     for (std::size_t i = 0; i < work.size(); ++i) {
-      if (i > 0) EXPECT_GE(rank[i], rank[i - 1]);  // contiguous runs in expert order
+      if (i > 0) {
+        EXPECT_GE(rank[i], rank[i - 1]);  // contiguous runs in expert order
+      }
       load[static_cast<std::size_t>(rank[i])] += work[i];
     }
     double total = 0.0;

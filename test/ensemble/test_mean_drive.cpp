@@ -110,8 +110,11 @@ TEST(MeanDrive, TheMostStronglyDrivenNeuronFiresFirst) {
   const std::vector<Step> at_grey = first_spikes(grey), at_bright = first_spikes(bright);
   const Step strongest = at_grey.back();
   ASSERT_NE(strongest, FirstSpikeMonitor::kNoSpike);
-  for (std::size_t j = 0; j + 1 < at_grey.size(); ++j)
-    if (at_grey[j] != FirstSpikeMonitor::kNoSpike) EXPECT_GT(at_grey[j], strongest) << "neuron " << j;
+  for (std::size_t j = 0; j + 1 < at_grey.size(); ++j) {
+    if (at_grey[j] != FirstSpikeMonitor::kNoSpike) {
+      EXPECT_GT(at_grey[j], strongest) << "neuron " << j;
+    }
+  }
   ASSERT_NE(at_bright.back(), FirstSpikeMonitor::kNoSpike);
   EXPECT_LT(at_bright.back(), strongest);
 }
