@@ -55,6 +55,17 @@ inline float add_clipped(float w, float increment, float w_min, float w_max) {
   return w_max < above_min ? w_max : above_min;
 }
 
+// Eight floats as one value (GCC's and Clang's vector extension): its arithmetic and comparisons
+// are the scalar IEEE operations lane by lane, so the same bits as eight scalar calls.
+using Float8 = float __attribute__((vector_size(32)));
+inline constexpr std::uint32_t kFloat8Lanes = 8;
+inline Float8 broadcast8(float x) { return Float8{x, x, x, x, x, x, x, x}; }
+inline Float8 add_clipped(Float8 w, Float8 increment, Float8 w_min, Float8 w_max) {
+  const Float8 v = w + increment;
+  const Float8 above_min = v < w_min ? w_min : v;
+  return w_max < above_min ? w_max : above_min;
+}
+
 // The pre-synaptic updates of a batch of steps when a rule's update of an arriving synapse is
 // w = add_clipped(w, increment, w_min, w_max) with an increment that depends on the step and the
 // target only, read from a table along which a target's steps run: the increment of an arrival
@@ -324,14 +335,37 @@ class MatrixProjection final : public ProjectionBase {
     const std::int32_t* __restrict target_offset = increments_.offset;
     float* __restrict log = log_.data() + logged_ - first;
     const float w_min = increments_.w_min, w_max = increments_.w_max;
-#pragma GCC unroll 4
-    for (std::uint32_t k = first; k < last; ++k) {
+    const auto increment_of = [&](std::size_t at) {
+      return table[target_offset[at & target_mask] + static_cast<std::ptrdiff_t>(at >> bits)];
+    };
+    // Eight arrivals a pass: their sums and increments one by one, their weights read, logged,
+    // clipped and written back as one vector. The loop is bound by its instruction count, and this
+    // takes a sixth fewer than eight scalar passes (each synapse's own arithmetic, so the same bits).
+    // (Pointers, not 32-bit indices, step through the row: k + lane in 32 bits would be worked out
+    // lane by lane.)
+    const Float8 w_min8 = broadcast8(w_min), w_max8 = broadcast8(w_max);
+    const std::uint32_t vector_end = last - count % kFloat8Lanes;
+    const std::uint16_t* __restrict offset_at = offset + first;
+    float* __restrict weight_at = weight + first;
+    float* __restrict log_at = log + first;
+    for (; weight_at != weight + vector_end; offset_at += kFloat8Lanes, weight_at += kFloat8Lanes, log_at += kFloat8Lanes) {
+      Float8 w, increment;
+      std::memcpy(&w, weight_at, sizeof w);
+      std::memcpy(log_at, &w, sizeof w);
+      for (std::uint32_t lane = 0; lane < kFloat8Lanes; ++lane) {
+        const std::size_t at = offset_at[lane];
+        sums[at] += weight_at[lane];
+        increment[lane] = increment_of(at);
+      }
+      w = add_clipped(w, increment, w_min8, w_max8);
+      std::memcpy(weight_at, &w, sizeof w);
+    }
+    for (std::uint32_t k = vector_end; k < last; ++k) {
       const std::size_t at = offset[k];
       const float w = weight[k];
       log[k] = w;
       sums[at] += w;
-      const float increment = table[target_offset[at & target_mask] + static_cast<std::ptrdiff_t>(at >> bits)];
-      weight[k] = add_clipped(w, increment, w_min, w_max);
+      weight[k] = add_clipped(w, increment_of(at), w_min, w_max);
     }
     logged_ += count;
     events_ += count;
