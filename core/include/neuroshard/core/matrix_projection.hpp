@@ -339,10 +339,9 @@ class MatrixProjection final : public ProjectionBase {
       return table[target_offset[at & target_mask] + static_cast<std::ptrdiff_t>(at >> bits)];
     };
     // Eight arrivals a pass: their sums and increments one by one, their weights read, logged,
-    // clipped and written back as one vector. The loop is bound by its instruction count, and this
-    // takes a sixth fewer than eight scalar passes (each synapse's own arithmetic, so the same bits).
-    // (Pointers, not 32-bit indices, step through the row: k + lane in 32 bits would be worked out
-    // lane by lane.)
+    // clipped and written back as one vector, each lane its own synapse's arithmetic (so the same
+    // bits): a quarter fewer instructions than scalar passes. Pointers step through the row, since
+    // 32-bit indices k + lane would be worked out lane by lane.
     const Float8 w_min8 = broadcast8(w_min), w_max8 = broadcast8(w_max);
     const std::uint32_t vector_end = last - count % kFloat8Lanes;
     const std::uint16_t* __restrict offset_at = offset + first;
