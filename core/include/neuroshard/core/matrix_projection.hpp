@@ -56,15 +56,10 @@ inline float add_clipped(float w, float increment, float w_min, float w_max) {
 }
 
 // Eight floats as one value (GCC's and Clang's vector extension): its arithmetic and comparisons
-// are the scalar IEEE operations lane by lane, so the same bits as eight scalar calls.
+// are the scalar IEEE operations lane by lane, so the same bits as eight scalar ones. Only local
+// to functions: as a parameter or result it would be passed differently with and without AVX.
 using Float8 = float __attribute__((vector_size(32)));
 inline constexpr std::uint32_t kFloat8Lanes = 8;
-inline Float8 broadcast8(float x) { return Float8{x, x, x, x, x, x, x, x}; }
-inline Float8 add_clipped(Float8 w, Float8 increment, Float8 w_min, Float8 w_max) {
-  const Float8 v = w + increment;
-  const Float8 above_min = v < w_min ? w_min : v;
-  return w_max < above_min ? w_max : above_min;
-}
 
 // The pre-synaptic updates of a batch of steps when a rule's update of an arriving synapse is
 // w = add_clipped(w, increment, w_min, w_max) with an increment that depends on the step and the
@@ -342,7 +337,11 @@ class MatrixProjection final : public ProjectionBase {
     // clipped and written back as one vector, each lane its own synapse's arithmetic (so the same
     // bits): a quarter fewer instructions than scalar passes. Pointers step through the row, since
     // 32-bit indices k + lane would be worked out lane by lane.
-    const Float8 w_min8 = broadcast8(w_min), w_max8 = broadcast8(w_max);
+    Float8 w_min8, w_max8;
+    for (std::uint32_t lane = 0; lane < kFloat8Lanes; ++lane) {
+      w_min8[lane] = w_min;
+      w_max8[lane] = w_max;
+    }
     const std::uint32_t vector_end = last - count % kFloat8Lanes;
     const std::uint16_t* __restrict offset_at = offset + first;
     float* __restrict weight_at = weight + first;
@@ -356,7 +355,9 @@ class MatrixProjection final : public ProjectionBase {
         sums[at] += weight_at[lane];
         increment[lane] = increment_of(at);
       }
-      w = add_clipped(w, increment, w_min8, w_max8);
+      w += increment;  // add_clipped, lane by lane
+      w = w < w_min8 ? w_min8 : w;
+      w = w_max8 < w ? w_max8 : w;
       std::memcpy(weight_at, &w, sizeof w);
     }
     for (std::uint32_t k = vector_end; k < last; ++k) {
