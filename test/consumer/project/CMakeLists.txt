@@ -19,3 +19,26 @@ endif()
 
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE neuroshard::core neuroshard::models neuroshard::ensemble)
+
+# Every installed header compiles cleanly in a user's strict build: one source includes them all,
+# compiled with the warnings most projects turn on, as errors. The package's include folder is
+# taken as an ordinary one here (imported targets' are system folders, whose warnings compilers
+# hide); its dependencies' stay system folders.
+set_target_properties(neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw PROPERTIES SYSTEM FALSE)
+get_target_property(include_dirs neuroshard::core INTERFACE_INCLUDE_DIRECTORIES)
+set(includes "")
+foreach(dir IN LISTS include_dirs)
+  file(GLOB_RECURSE headers RELATIVE ${dir} ${dir}/neuroshard/*.hpp)
+  foreach(header IN LISTS headers)
+    string(APPEND includes "#include <${header}>\n")
+  endforeach()
+endforeach()
+if(includes STREQUAL "")
+  message(FATAL_ERROR "no neuroshard headers found under ${include_dirs}")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp "${includes}int main() {}\n")
+add_executable(all_headers ${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp)
+target_link_libraries(all_headers PRIVATE neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(all_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endif()

@@ -26,7 +26,7 @@ class ProjectionBase {
   virtual Step max_delay_steps() const = 0;
   virtual std::size_t synapse_count() const = 0;
   virtual void deliver_pre(const StepContext& ctx) = 0;
-  virtual void deliver_post(const StepContext& ctx) {}
+  virtual void deliver_post(const StepContext&) {}
   // Whether the projection adds to its targets at steps when no spike arrives (a rate-based
   // drive): a partition holding one is never quiet.
   virtual bool drives_without_spikes() const { return false; }
