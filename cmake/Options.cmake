@@ -9,7 +9,7 @@ target_compile_options(neuroshard_flags INTERFACE
   $<BUILD_INTERFACE:$<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>>)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
   # GCC before 12.3 warns of its own AVX-512 intrinsics' deliberately undefined operands wherever
-  # Eigen's kernels inline them (GCC bug 105593): on an AVX-512 machine, a hundred false
+  # Eigen's kernels inline them (GCC bug 105593): on an AVX-512 machine, some 150 false
   # "may be used uninitialized" warnings would bury the real ones.
   target_compile_options(neuroshard_flags INTERFACE $<BUILD_INTERFACE:-Wno-maybe-uninitialized>)
 endif()
