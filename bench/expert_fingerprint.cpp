@@ -47,8 +47,8 @@ unsigned long long hash_of(std::span<const T> values) {
   f.add(values);
   return f.value();
 }
-template <class T>
-unsigned long long hash_of(const std::vector<T>& values) {
+template <class T, class Allocator>
+unsigned long long hash_of(const std::vector<T, Allocator>& values) {
   return hash_of(std::span<const T>(values));
 }
 

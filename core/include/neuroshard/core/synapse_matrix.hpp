@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/spike_history.hpp"
 #include "neuroshard/core/time.hpp"
 
@@ -79,7 +80,7 @@ class SynapseMatrix {
   std::vector<Index> target_;
   std::vector<Index> source_;
   std::vector<std::uint16_t> delay_;
-  std::vector<float> weight_;
+  AlignedVector<float> weight_;
   std::vector<std::uint32_t> column_offset_;  // targets + 1
   std::vector<std::uint32_t> column_synapse_;
   bool dense_rows_ = false;

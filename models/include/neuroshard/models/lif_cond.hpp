@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/models/conductance_membrane.hpp"
@@ -35,9 +36,9 @@ struct LifCond {
   };
 
   struct State {
-    std::vector<float> v, ge, gi;
-    std::vector<std::int32_t> refractory_left;
-    std::vector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
+    AlignedVector<float> v, ge, gi;
+    AlignedVector<std::int32_t> refractory_left;
+    AlignedVector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
     bool any_fired = false;           // ... and whether any of them passed
   };
 
@@ -52,8 +53,8 @@ struct LifCond {
   }
 
   static State initial_state(const Parameters& p, std::size_t n) {
-    return {std::vector<float>(n, float(p.v_init_mv)), std::vector<float>(n, 0.f), std::vector<float>(n, 0.f),
-            std::vector<std::int32_t>(n, 0), std::vector<std::int32_t>(n, 0)};
+    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, 0.f), AlignedVector<float>(n, 0.f),
+            AlignedVector<std::int32_t>(n, 0), AlignedVector<std::int32_t>(n, 0)};
   }
 
   // Integrates and tests the thresholds in one pass; threshold() lists what the test found.

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/core/spike_collection.hpp"
 #include "neuroshard/models/conductance_membrane.hpp"
@@ -44,9 +45,9 @@ struct LifCondAdaptive {
   // Theta is stored as theta_scaled * theta_gain: the per-step decay of every neuron is one scalar
   // multiplication (exactly the Euler factor), which float state could not resolve per neuron.
   struct State {
-    std::vector<float> v, ge, gi, theta_scaled;
-    std::vector<std::int32_t> refractory_left, since_spike;
-    std::vector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
+    AlignedVector<float> v, ge, gi, theta_scaled;
+    AlignedVector<std::int32_t> refractory_left, since_spike;
+    AlignedVector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
     bool any_fired = false;           // ... and whether any of them passed
     double theta_gain = 1.0;
 

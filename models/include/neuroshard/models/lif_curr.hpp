@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/models/integration.hpp"
 
@@ -34,8 +35,8 @@ struct LifCurr {
   };
 
   struct State {
-    std::vector<float> v, i_syn;
-    std::vector<std::int32_t> refractory_left;
+    AlignedVector<float> v, i_syn;
+    AlignedVector<std::int32_t> refractory_left;
   };
 
   static Constants derive(const Parameters& p, double dt) {
@@ -51,7 +52,7 @@ struct LifCurr {
   }
 
   static State initial_state(const Parameters& p, std::size_t n) {
-    return {std::vector<float>(n, float(p.v_init_mv)), std::vector<float>(n, 0.f), std::vector<std::int32_t>(n, 0)};
+    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, 0.f), AlignedVector<std::int32_t>(n, 0)};
   }
 
   static void integrate(State& s, const Constants& c, const StepContext&) {
