@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 
@@ -35,7 +36,7 @@ struct Izhikevich {
   };
 
   struct State {
-    std::vector<float> v, u, i_syn;
+    AlignedVector<float> v, u, i_syn;
   };
 
   static Constants derive(const Parameters& p, double dt) {
@@ -51,8 +52,8 @@ struct Izhikevich {
   }
 
   static State initial_state(const Parameters& p, std::size_t n) {
-    return {std::vector<float>(n, float(p.v_init_mv)), std::vector<float>(n, float(p.b * p.v_init_mv)),
-            std::vector<float>(n, 0.f)};
+    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, float(p.b * p.v_init_mv)),
+            AlignedVector<float>(n, 0.f)};
   }
 
   static void integrate(State& s, const Constants& c, const StepContext&) {

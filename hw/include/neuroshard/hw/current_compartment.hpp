@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/hw/compartment_firing.hpp"
@@ -42,8 +43,8 @@ struct CurrentCompartment {
   };
 
   struct State {
-    std::vector<float> u, v, threshold, input;
-    std::vector<std::int32_t> refractory_left, since_spike;
+    AlignedVector<float> u, v, threshold, input;
+    AlignedVector<std::int32_t> refractory_left, since_spike;
   };
 
   static Constants derive(const Parameters& p, double) {

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/hw/compartment_firing.hpp"
@@ -45,11 +46,11 @@ struct FixedCompartment {
   };
 
   struct State {
-    std::vector<std::int32_t> u, v, threshold;       // threshold in v units (mantissa << 6)
-    std::vector<std::int32_t> refractory_left, since_spike;
-    std::vector<std::int32_t> accumulator;           // integer synapses add here (u units)
-    std::vector<float> float_input;                  // float projections add here
-    std::vector<std::uint8_t> active;                // 1 if the last update had any work to do
+    AlignedVector<std::int32_t> u, v, threshold;       // threshold in v units (mantissa << 6)
+    AlignedVector<std::int32_t> refractory_left, since_spike;
+    AlignedVector<std::int32_t> accumulator;           // integer synapses add here (u units)
+    AlignedVector<float> float_input;                  // float projections add here
+    AlignedVector<std::uint8_t> active;                // 1 if the last update had any work to do
   };
 
   static Constants derive(const Parameters& p, double) {

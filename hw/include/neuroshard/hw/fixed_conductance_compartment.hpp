@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/neuron_model.hpp"
 #include "neuroshard/hw/compartment_firing.hpp"
@@ -64,11 +65,11 @@ struct FixedConductanceCompartment {
   };
 
   struct State {
-    std::vector<std::int32_t> v, ge, gi, threshold;
-    std::vector<std::int32_t> refractory_left, since_spike;
-    std::vector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
-    std::vector<float> float_e, float_i;                      // float projections add here
-    std::vector<std::uint8_t> active;                         // 1 if the last update had any work to do
+    AlignedVector<std::int32_t> v, ge, gi, threshold;
+    AlignedVector<std::int32_t> refractory_left, since_spike;
+    AlignedVector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
+    AlignedVector<float> float_e, float_i;                      // float projections add here
+    AlignedVector<std::uint8_t> active;                         // 1 if the last update had any work to do
   };
 
   static Constants derive(const Parameters& p, double) {

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/hw/allocator.hpp"
 #include "neuroshard/hw/network_graph.hpp"
@@ -65,7 +66,7 @@ class OperationCounter {
     std::vector<std::uint32_t> route_offsets;  // per neuron into routes
     std::vector<Route> routes;
     std::vector<std::int32_t> core_of;         // local core per neuron, -1 if external
-    const std::vector<std::uint8_t>* active = nullptr;  // fixed compartments' activity flags, or null
+    const AlignedVector<std::uint8_t>* active = nullptr;  // fixed compartments' activity flags, or null
     std::uint32_t updates_per_step = 1;                  // neuron updates per compartment and step
   };
 
