@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "neuroshard/core/aligned_vector.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/core/population.hpp"
 #include "neuroshard/core/synapse_matrix.hpp"
@@ -104,7 +105,7 @@ class IntegerMatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   std::vector<std::int32_t> weights_;
   std::int32_t* accumulator_;
-  std::vector<std::int32_t> ring_;       // (power-of-two slots) x targets
+  AlignedVector<std::int32_t> ring_;     // (power-of-two slots) x targets
   std::vector<std::uint64_t> arrivals_;  // synapses arriving per slot
   std::size_t ring_mask_ = 0;
 };
