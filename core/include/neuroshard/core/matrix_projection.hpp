@@ -783,7 +783,7 @@ class MatrixProjection final : public ProjectionBase {
   AlignedVector<float> arrivals_ = AlignedVector<float>(matrix_.targets(), 0.f);
   std::vector<std::uint32_t> arriving_;  // synapses arriving this step (learning mode), with slack
   // Static mode, rows that are not whole:
-  AlignedVector<float> ring_;  // (power-of-two slots) x targets arrival sums
+  AlignedVector<float> ring_;                 // (power-of-two slots) x targets arrival sums
   std::vector<std::uint32_t> arrival_count_;  // synapses arriving per slot
   std::vector<std::uint32_t> ring_offset_;    // per synapse: delay x targets + target
   // Batched learning mode:
@@ -791,12 +791,12 @@ class MatrixProjection final : public ProjectionBase {
   bool batchable_ = batches && batchable(matrix_);
   bool batched_learning_ = batchable_;
   std::vector<std::uint16_t> batch_offset_;  // per synapse: delay << target_bits_ | target
-  AlignedVector<float> batch_sums_;            // per step of the batch (2^target_bits_ each) and target
+  AlignedVector<float> batch_sums_;          // per step of the batch (2^target_bits_ each) and target
   std::vector<std::uint16_t> column_delay_;  // per target and source: the delay (a target's column contiguous)
   TargetIncrements increments_{};
   Step batch_begin_ = 0, batch_end_ = kNotYet, batch_length_ = kBatchSteps;
   std::vector<BatchRange> ranges_;  // the batch's deliveries, in order
-  AlignedVector<float> log_;          // per synapse of each range: the weight its arrival found
+  AlignedVector<float> log_;        // per synapse of each range: the weight its arrival found
   std::size_t logged_ = 0;
   std::vector<Affected> affected_;  // scratch of post_in_batch
 };

@@ -46,11 +46,11 @@ struct FixedCompartment {
   };
 
   struct State {
-    AlignedVector<std::int32_t> u, v, threshold;       // threshold in v units (mantissa << 6)
+    AlignedVector<std::int32_t> u, v, threshold;  // threshold in v units (mantissa << 6)
     AlignedVector<std::int32_t> refractory_left, since_spike;
-    AlignedVector<std::int32_t> accumulator;           // integer synapses add here (u units)
-    AlignedVector<float> float_input;                  // float projections add here
-    AlignedVector<std::uint8_t> active;                // 1 if the last update had any work to do
+    AlignedVector<std::int32_t> accumulator;      // integer synapses add here (u units)
+    AlignedVector<float> float_input;             // float projections add here
+    AlignedVector<std::uint8_t> active;           // 1 if the last update had any work to do
   };
 
   static Constants derive(const Parameters& p, double) {

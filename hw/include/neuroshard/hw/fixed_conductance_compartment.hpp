@@ -68,8 +68,8 @@ struct FixedConductanceCompartment {
     AlignedVector<std::int32_t> v, ge, gi, threshold;
     AlignedVector<std::int32_t> refractory_left, since_spike;
     AlignedVector<std::int32_t> accumulator_e, accumulator_i;  // integer synapses add here (g units)
-    AlignedVector<float> float_e, float_i;                      // float projections add here
-    AlignedVector<std::uint8_t> active;                         // 1 if the last update had any work to do
+    AlignedVector<float> float_e, float_i;                    // float projections add here
+    AlignedVector<std::uint8_t> active;                       // 1 if the last update had any work to do
   };
 
   static Constants derive(const Parameters& p, double) {

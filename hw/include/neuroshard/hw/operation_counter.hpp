@@ -67,7 +67,7 @@ class OperationCounter {
     std::vector<Route> routes;
     std::vector<std::int32_t> core_of;         // local core per neuron, -1 if external
     const AlignedVector<std::uint8_t>* active = nullptr;  // fixed compartments' activity flags, or null
-    std::uint32_t updates_per_step = 1;                  // neuron updates per compartment and step
+    std::uint32_t updates_per_step = 1;                    // neuron updates per compartment and step
   };
 
   std::vector<Source> sources_;

@@ -39,7 +39,7 @@ struct LifCond {
     AlignedVector<float> v, ge, gi;
     AlignedVector<std::int32_t> refractory_left;
     AlignedVector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
-    bool any_fired = false;           // ... and whether any of them passed
+    bool any_fired = false;             // ... and whether any of them passed
   };
 
   static Constants derive(const Parameters& p, double dt) {

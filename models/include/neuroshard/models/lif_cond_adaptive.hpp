@@ -48,7 +48,7 @@ struct LifCondAdaptive {
     AlignedVector<float> v, ge, gi, theta_scaled;
     AlignedVector<std::int32_t> refractory_left, since_spike;
     AlignedVector<std::int32_t> fired;  // the threshold tests of the last integrate (0 or 1) ...
-    bool any_fired = false;           // ... and whether any of them passed
+    bool any_fired = false;             // ... and whether any of them passed
     double theta_gain = 1.0;
 
     double theta(Index i) const { return theta_scaled[i] * theta_gain; }
