@@ -32,22 +32,37 @@ void present(benchmark::State& state, bool learning, const std::vector<std::vect
   state.counters["events_per_presentation"] = events / n;
   state.counters["recurrent_events"] = (expert.partition.synaptic_events() - all0 - events) / n;
   state.counters["exc_spikes"] = spikes / n;
-  state.counters["events_per_s"] = benchmark::Counter(events, benchmark::Counter::kIsRate);
-  state.counters["ns_per_event"] =
-      benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  if (events > 0) {  // a dark presentation has none
+    state.counters["events_per_s"] = benchmark::Counter(events, benchmark::Counter::kIsRate);
+    state.counters["ns_per_event"] =
+        benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  }
   const double steps = std::round(500.0 / dt_ms);
   state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * steps * n, benchmark::Counter::kIsRate);
   if (options.closed_form_rest) state.counters["rest_steps_relaxed"] = expert.rest_steps_relaxed();
 }
 
+// What a benchmark shows: one image again and again, the 25 places of a training block in turn,
+// or a dark image (every rate zero), whose presentation is the cost of stepping the network alone:
+// no input spike, so no synaptic event, and every neuron still integrated on every step.
+enum class Images { one, block, dark };
+
 // One benchmark: a name, learning or not, the images shown in turn, and the expert's network.
 struct Case {
   const char* name;
   bool learning;
-  bool block;  // the 25 places of a training block in turn (else one image again and again)
+  Images images;
   neuroshard::bench::ReferenceExpertOptions options;
   double min_time_s;
 };
+
+std::vector<std::vector<float>> images_of(Images images) {
+  switch (images) {
+    case Images::block: return neuroshard::bench::block_rates();
+    case Images::dark: return {std::vector<float>(neuroshard::bench::nordland_rates().size(), 0.f)};
+    default: return {neuroshard::bench::nordland_rates()};
+  }
+}
 
 // Training as an expert sees it is the block: fewer spikes per presentation than one image shown
 // again and again, whose winners keep winning. Beside the reference network: the named variants
@@ -56,22 +71,23 @@ struct Case {
 // (Partition::run_relaxed), and all three together
 // (configs/variants/nordland-sw-per-source-delays-step-0.25-closed-form-rests.toml).
 const Case kCases[] = {
-    {"BM_TrainPresentation", true, false, {}, 2.0},
-    {"BM_TestPresentation", false, false, {}, 2.0},
-    {"BM_TrainBlock", true, true, {}, 4.0},
-    {"BM_TrainBlockPerSourceDelays", true, true, {.per_source_delays = true}, 4.0},
-    {"BM_TestPresentationPerSourceDelays", false, false, {.per_source_delays = true}, 2.0},
-    {"BM_TrainBlockPerSourceDelaysStep025", true, true, {.per_source_delays = true, .dt_ms = 0.25}, 4.0},
-    {"BM_TestPresentationPerSourceDelaysStep025", false, false, {.per_source_delays = true, .dt_ms = 0.25}, 2.0},
-    {"BM_TrainBlockClosedFormRest", true, true, {.closed_form_rest = true}, 4.0},
-    {"BM_TestPresentationClosedFormRest", false, false, {.closed_form_rest = true}, 2.0},
-    {"BM_TrainBlockPerSourceDelaysClosedFormRest", true, true, {.per_source_delays = true, .closed_form_rest = true},
+    {"BM_TrainPresentation", true, Images::one, {}, 2.0},
+    {"BM_TestPresentation", false, Images::one, {}, 2.0},
+    {"BM_DarkPresentation", false, Images::dark, {}, 2.0},
+    {"BM_TrainBlock", true, Images::block, {}, 4.0},
+    {"BM_TrainBlockPerSourceDelays", true, Images::block, {.per_source_delays = true}, 4.0},
+    {"BM_TestPresentationPerSourceDelays", false, Images::one, {.per_source_delays = true}, 2.0},
+    {"BM_TrainBlockPerSourceDelaysStep025", true, Images::block, {.per_source_delays = true, .dt_ms = 0.25}, 4.0},
+    {"BM_TestPresentationPerSourceDelaysStep025", false, Images::one, {.per_source_delays = true, .dt_ms = 0.25}, 2.0},
+    {"BM_TrainBlockClosedFormRest", true, Images::block, {.closed_form_rest = true}, 4.0},
+    {"BM_TestPresentationClosedFormRest", false, Images::one, {.closed_form_rest = true}, 2.0},
+    {"BM_TrainBlockPerSourceDelaysClosedFormRest", true, Images::block, {.per_source_delays = true, .closed_form_rest = true},
      4.0},
-    {"BM_TestPresentationPerSourceDelaysClosedFormRest", false, false,
+    {"BM_TestPresentationPerSourceDelaysClosedFormRest", false, Images::one,
      {.per_source_delays = true, .closed_form_rest = true}, 2.0},
-    {"BM_TrainBlockPerSourceDelaysStep025ClosedFormRest", true, true,
+    {"BM_TrainBlockPerSourceDelaysStep025ClosedFormRest", true, Images::block,
      {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true}, 4.0},
-    {"BM_TestPresentationPerSourceDelaysStep025ClosedFormRest", false, false,
+    {"BM_TestPresentationPerSourceDelaysStep025ClosedFormRest", false, Images::one,
      {.per_source_delays = true, .dt_ms = 0.25, .closed_form_rest = true}, 2.0},
 };
 
@@ -93,10 +109,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_NormaliseIncoming", normalise)->Unit(benchmark::kMicrosecond);
   for (const Case& c : kCases)
     benchmark::RegisterBenchmark(c.name, [&c](benchmark::State& state) {
-      present(state, c.learning,
-              c.block ? neuroshard::bench::block_rates()
-                      : std::vector<std::vector<float>>{neuroshard::bench::nordland_rates()},
-              c.options);
+      present(state, c.learning, images_of(c.images), c.options);
     })->Unit(benchmark::kMillisecond)->MinTime(c.min_time_s);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
