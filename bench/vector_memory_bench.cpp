@@ -3,12 +3,15 @@
 // table the size of a target population (in the first-level cache). It decides whether a vector
 // form of per-synapse delivery can pay: a delay group holds ~4 synapses, so a vector of 8 lanes
 // carries ~4 useful elements.
-//   bench/vector_memory_bench   (counter ns_per_element)
+// BM_RowDelivery times the static delivery loop alone, for where its sums lie.
+//   bench/vector_memory_bench   (counters ns_per_element, ns_per_arrival)
 #include <benchmark/benchmark.h>
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -92,6 +95,47 @@ void BM_GatherAddScatter16(benchmark::State& state) {
 }
 BENCHMARK(BM_GatherAddScatter16);
 #endif
+
+// The static delivery of the reference expert's input rows, alone: 784 rows of 400 synapses, each
+// row's targets in random order with delays 0..100 steps and sorted by delay, a weight and a
+// 32-bit offset per synapse (delay x 400 + target), `sums[offset] += weight` for a stream of
+// random rows. Where the sums lie: 0, a ring of 101 steps (160 KB, the second-level cache); 1,
+// the offsets folded into one step's 400 sums (1.6 KB, the first-level cache; same instructions);
+// 2, the row's k-th synapse at sums[4 k] (increasing addresses). The same instructions in all three.
+void BM_RowDelivery(benchmark::State& state) {
+  constexpr std::size_t kRows = 784, kTargets = 400, kSteps = 101, kSpikes = 4096;
+  const auto where = state.range(0);
+  std::mt19937 rng(1);
+  std::vector<std::uint32_t> offset(kRows * kTargets);
+  for (std::size_t r = 0; r < kRows; ++r) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> synapses(kTargets);  // (delay, target)
+    for (std::uint32_t j = 0; j < kTargets; ++j) synapses[j] = {static_cast<std::uint32_t>(rng() % kSteps), j};
+    std::sort(synapses.begin(), synapses.end());
+    for (std::size_t j = 0; j < kTargets; ++j) {
+      const auto [delay, target] = synapses[j];
+      offset[r * kTargets + j] = where == 1 ? target : where == 2 ? static_cast<std::uint32_t>(4 * j) : delay * kTargets + target;
+    }
+  }
+  const std::vector<float> weight(kRows * kTargets, 1e-3f);
+  std::vector<float> sums(kSteps * kTargets * 4, 0.f);
+  std::vector<std::uint32_t> spikes(kSpikes);
+  for (auto& s : spikes) s = static_cast<std::uint32_t>(rng() % kRows);
+  for (auto _ : state) {
+    for (std::uint32_t s : spikes) {
+      const std::uint32_t* __restrict at = offset.data() + s * kTargets;
+      const float* __restrict w = weight.data() + s * kTargets;
+      float* __restrict into = sums.data();
+#pragma GCC unroll 4
+      for (std::size_t k = 0; k < kTargets; ++k) into[at[k]] += w[k];
+    }
+    benchmark::DoNotOptimize(sums.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_arrival"] = benchmark::Counter(static_cast<double>(kSpikes * kTargets) * 1e-9,
+                                                        benchmark::Counter::kIsIterationInvariantRate |
+                                                            benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_RowDelivery)->ArgName("sums")->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 
