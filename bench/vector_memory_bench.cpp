@@ -100,8 +100,8 @@ BENCHMARK(BM_GatherAddScatter16);
 // row's targets in random order with delays 0..100 steps and sorted by delay, a weight and a
 // 32-bit offset per synapse (delay x 400 + target), `sums[offset] += weight` for a stream of
 // random rows. Where the sums lie: 0, a ring of 101 steps (160 KB, the second-level cache); 1,
-// the offsets folded into one step's 400 sums (1.6 KB, the first-level cache; same instructions);
-// 2, the row's k-th synapse at sums[4 k] (increasing addresses). The same instructions in all three.
+// the offsets folded into one step's 400 sums (1.6 KB, the first-level cache); 2, the row's k-th
+// synapse at sums[4 k] (increasing addresses). The same instructions in all three.
 void BM_RowDelivery(benchmark::State& state) {
   constexpr std::size_t kRows = 784, kTargets = 400, kSteps = 101, kSpikes = 4096;
   const auto where = state.range(0);
@@ -113,7 +113,9 @@ void BM_RowDelivery(benchmark::State& state) {
     std::sort(synapses.begin(), synapses.end());
     for (std::size_t j = 0; j < kTargets; ++j) {
       const auto [delay, target] = synapses[j];
-      offset[r * kTargets + j] = where == 1 ? target : where == 2 ? static_cast<std::uint32_t>(4 * j) : delay * kTargets + target;
+      offset[r * kTargets + j] = where == 1   ? target
+                                 : where == 2 ? static_cast<std::uint32_t>(4 * j)
+                                              : delay * kTargets + target;
     }
   }
   const std::vector<float> weight(kRows * kTargets, 1e-3f);
