@@ -52,7 +52,8 @@ struct LifCurr {
   }
 
   static State initial_state(const Parameters& p, std::size_t n) {
-    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, 0.f), AlignedVector<std::int32_t>(n, 0)};
+    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, 0.f),
+            AlignedVector<std::int32_t>(n, 0)};
   }
 
   static void integrate(State& s, const Constants& c, const StepContext&) {
