@@ -20,16 +20,19 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
     return;
   }
   std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> end{n};  // lowered to the lowest failed index: no task after it starts
   std::exception_ptr first_error;
   std::mutex error_mutex;
   auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+    for (std::size_t i; (i = next.fetch_add(1)) < end.load();) {
       try {
         task(i);
       } catch (...) {
         std::lock_guard lock(error_mutex);
-        if (!first_error) first_error = std::current_exception();
-        next = n;  // stop handing out work
+        if (i < end.load()) {
+          end = i;
+          first_error = std::current_exception();
+        }
       }
     }
   };

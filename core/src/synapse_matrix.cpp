@@ -38,8 +38,10 @@ SynapseMatrix::SynapseMatrix(std::size_t sources, std::size_t targets, std::span
   column_synapse_.resize(n);
   std::vector<std::uint32_t> column_cursor(column_offset_.begin(), column_offset_.end() - 1);
   for (std::uint32_t k = 0; k < n; ++k) column_synapse_[column_cursor[target_[k]]++] = k;
+  // The count alone does not make rows whole: duplicate pairs can fill in for a short row.
   dense_rows_ = n == sources * targets;
-  for (std::uint32_t k = 0; dense_rows_ && k < n; ++k) dense_rows_ = target_[k] == k % targets;
+  for (std::uint32_t k = 0; dense_rows_ && k < n; ++k)
+    dense_rows_ = source_[k] == k / targets && target_[k] == k % targets;
 }
 
 }  // namespace neuroshard

@@ -5,16 +5,38 @@
 namespace neuroshard::models {
 
 namespace detail {
-std::uint16_t delay_steps(double delay_ms, const TimeGrid& time) {
-  const Step steps = time.steps(delay_ms, "delay_ms");
+std::uint16_t delay_steps(double delay_ms, const TimeGrid& time, const char* what) {
+  const Step steps = time.steps(delay_ms, what);
   if (steps > std::numeric_limits<std::uint16_t>::max())
-    fail_parameter("delay_ms = {} is {} steps, more than the {} a synapse can hold", delay_ms, steps,
+    fail_parameter("{} = {} is {} steps, more than the {} a synapse can hold", what, delay_ms, steps,
                    std::numeric_limits<std::uint16_t>::max());
   return static_cast<std::uint16_t>(steps);
 }
 }  // namespace detail
 
 namespace {
+
+// The delay of one synapse in steps; the name of its entry (`name()`) is formatted only when the
+// delay is refused, since formatting one per synapse would cost more than the conversion.
+template <class Name>
+std::uint16_t entry_delay_steps(double delay_ms, const TimeGrid& time, Name&& name) {
+  try {
+    return detail::delay_steps(delay_ms, time, "delay_ms");
+  } catch (const ParameterError&) {
+    return detail::delay_steps(delay_ms, time, name().c_str());
+  }
+}
+
+// Runs `build` with the projection named in any parameter error it raises, so that a message
+// about one synapse or delay says which projection it belongs to.
+template <class Build>
+SynapseMatrix naming_projection(const ProjectionSite& site, Build&& build) {
+  try {
+    return build();
+  } catch (const ParameterError& e) {
+    throw ParameterError(fmt::format("projection {} -> {}: {}", site.source.name(), site.target.name(), e.what()));
+  }
+}
 
 void require_shape(const char* what, Eigen::Index rows, Eigen::Index cols, const ProjectionSite& site) {
   if (rows != Eigen::Index(site.source.size()) || cols != Eigen::Index(site.target.size()))
@@ -65,13 +87,20 @@ SynapseMatrix Dense::matrix(const ProjectionSite& site) const {
   require_shape("weights", weights.rows(), weights.cols(), site);
   const bool per_synapse_delay = delays_ms.size() > 0;
   if (per_synapse_delay) require_shape("delays_ms", delays_ms.rows(), delays_ms.cols(), site);
-  const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time);
-  std::vector<Synapse> synapses;
-  synapses.reserve(static_cast<std::size_t>(weights.size()));
-  for (Index i = 0; i < site.source.size(); ++i)
-    for (Index j = 0; j < site.target.size(); ++j)
-      synapses.push_back({i, j, weights(i, j), per_synapse_delay ? detail::delay_steps(delays_ms(i, j), site.time) : uniform});
-  return SynapseMatrix(site.source.size(), site.target.size(), synapses);
+  return naming_projection(site, [&] {
+    const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time, "delay_ms");
+    std::vector<Synapse> synapses;
+    synapses.reserve(static_cast<std::size_t>(weights.size()));
+    for (Index i = 0; i < site.source.size(); ++i)
+      for (Index j = 0; j < site.target.size(); ++j) {
+        const std::uint16_t delay =
+            per_synapse_delay
+                ? entry_delay_steps(delays_ms(i, j), site.time, [&] { return fmt::format("delays_ms({}, {})", i, j); })
+                : uniform;
+        synapses.push_back({i, j, weights(i, j), delay});
+      }
+    return SynapseMatrix(site.source.size(), site.target.size(), synapses);
+  });
 }
 
 SynapseMatrix Sparse::matrix(const ProjectionSite& site) const {
@@ -79,32 +108,48 @@ SynapseMatrix Sparse::matrix(const ProjectionSite& site) const {
   if (row_offsets.size() != sources + 1)
     fail_parameter("projection {} -> {}: row_offsets has {} entries, expected {} (sources + 1)", site.source.name(),
                    site.target.name(), row_offsets.size(), sources + 1);
+  if (row_offsets.front() != 0)
+    fail_parameter("projection {} -> {}: row_offsets starts at {}, expected 0", site.source.name(), site.target.name(),
+                   row_offsets.front());
   if (row_offsets.back() != targets.size() || weights.size() != targets.size())
     fail_parameter("projection {} -> {}: row_offsets ends at {}, targets has {} and weights {} entries; all must agree",
                    site.source.name(), site.target.name(), row_offsets.back(), targets.size(), weights.size());
   if (!delays_ms.empty() && delays_ms.size() != targets.size())
     fail_parameter("projection {} -> {}: delays_ms has {} entries, expected {}", site.source.name(),
                    site.target.name(), delays_ms.size(), targets.size());
-  const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time);
-  std::vector<Synapse> synapses;
-  synapses.reserve(targets.size());
-  for (Index i = 0; i < sources; ++i) {
-    if (row_offsets[i] > row_offsets[i + 1])
-      fail_parameter("row_offsets must not decrease, got {} then {} at source {}", row_offsets[i], row_offsets[i + 1], i);
-    for (std::uint32_t k = row_offsets[i]; k < row_offsets[i + 1]; ++k)
-      synapses.push_back({i, targets[k], weights[k], delays_ms.empty() ? uniform : detail::delay_steps(delays_ms[k], site.time)});
-  }
-  return SynapseMatrix(sources, site.target.size(), synapses);
+  return naming_projection(site, [&] {
+    const std::uint16_t uniform = detail::delay_steps(delay_ms, site.time, "delay_ms");
+    std::vector<Synapse> synapses;
+    synapses.reserve(targets.size());
+    for (Index i = 0; i < sources; ++i) {
+      if (row_offsets[i] > row_offsets[i + 1])
+        fail_parameter("row_offsets must not decrease, got {} then {} at source {}", row_offsets[i], row_offsets[i + 1],
+                       i);
+      for (std::uint32_t k = row_offsets[i]; k < row_offsets[i + 1]; ++k) {
+        if (targets[k] >= site.target.size())
+          fail_parameter("targets[{}] = {} (source {}) is out of range, expected < {} (target size)", k, targets[k], i,
+                         site.target.size());
+        const std::uint16_t delay =
+            delays_ms.empty()
+                ? uniform
+                : entry_delay_steps(delays_ms[k], site.time, [&] { return fmt::format("delays_ms[{}]", k); });
+        synapses.push_back({i, targets[k], weights[k], delay});
+      }
+    }
+    return SynapseMatrix(sources, site.target.size(), synapses);
+  });
 }
 
 std::unique_ptr<ProjectionBase> OneToOne::build(const ProjectionSite& site) const {
   require_equal_sizes("one-to-one", site);
-  return std::make_unique<UniformProjection<OneToOnePattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
+  return std::make_unique<UniformProjection<OneToOnePattern>>(site, weight,
+                                                              detail::delay_steps(delay_ms, site.time, "delay_ms"));
 }
 
 std::unique_ptr<ProjectionBase> AllToAllButSelf::build(const ProjectionSite& site) const {
   require_equal_sizes("all-to-all-but-self", site);
-  return std::make_unique<UniformProjection<AllButSelfPattern>>(site, weight, detail::delay_steps(delay_ms, site.time));
+  return std::make_unique<UniformProjection<AllButSelfPattern>>(site, weight,
+                                                                detail::delay_steps(delay_ms, site.time, "delay_ms"));
 }
 
 }  // namespace neuroshard::models

@@ -12,8 +12,7 @@ void RateSource::State::set_rates(std::span<const float> rates) {
 }
 
 void RateSource::State::set_all(float rate) {
-  if (!(rate >= 0.f)) fail_parameter("rate_source rate must be >= 0 Hz, got {}", rate);
-  std::fill(rate_hz.begin(), rate_hz.end(), rate);
+  assign_all_rates(rate_hz, rate, "rate_source");
   ++version;
 }
 

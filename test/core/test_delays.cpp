@@ -158,6 +158,23 @@ TEST(Delays, PerSynapseDelaysInOneSparseProjection) {
   expect_same_arrivals(observed_arrivals(partition, probe, steps), expected_arrivals(emissions, links, steps));
 }
 
+TEST(Delays, SparseWithAsManySynapsesAsDenseButUnevenRows) {
+  // 3 sources x 1 target and 3 synapses, but source 0 reaches the target twice and source 1 not at
+  // all: the rows are not whole, and no spike may deliver another source's synapses.
+  const std::vector<std::uint32_t> row_offsets{0, 2, 2, 3};
+  const std::vector<Index> targets{0, 0, 0};
+  const std::vector<float> weights{1.0f, 2.0f, 4.0f};
+  const std::vector<Link> links{{0, 0, 1.0f, 1}, {0, 0, 2.0f, 1}, {2, 0, 4.0f, 1}};
+  const std::vector<Emission> emissions{{0, 0}, {5, 1}, {10, 2}};
+  const Step steps = 20;
+
+  Partition partition({.dt_ms = kDt});
+  auto& source = partition.add_population<SpikeListSource>("source", 3, spike_list(emissions));
+  auto& probe = partition.add_population<InputProbe>("probe", 1);
+  partition.connect(source, probe, "in", Sparse{row_offsets, targets, weights, {}, kDt});
+  expect_same_arrivals(observed_arrivals(partition, probe, steps), expected_arrivals(emissions, links, steps));
+}
+
 TEST(Delays, SpikeQueueWrapsAroundOverLongRuns) {
   // A queue of max_delay_ms = 1 ms holds 11 steps; 2000 steps wrap it ~180 times. Old slots must
   // never be delivered again, and delays up to the queue length must still land exactly.

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "neuroshard/models/all.hpp"
@@ -128,6 +131,29 @@ TEST(ParallelFor, RethrowsTheErrorOfATask) {
                               }),
                  ParameterError)
         << threads << " threads";
+  }
+}
+
+TEST(ParallelFor, RethrowsTheErrorOfTheLowestFailedTaskWhateverTheTiming) {
+  // Task 3 fails late, task 7 at once: one thread reports task 3, and so must every thread count,
+  // having run every task before it.
+  for (unsigned threads : {1u, 2u, 4u}) {
+    std::vector<std::atomic<int>> ran(20);
+    std::string message;
+    try {
+      parallel_for(ran.size(), threads, [&](std::size_t i) {
+        ran[i].fetch_add(1);
+        if (i == 3) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          throw ParameterError("task 3 failed");
+        }
+        if (i == 7) throw ParameterError("task 7 failed");
+      });
+    } catch (const ParameterError& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(message, "task 3 failed") << threads << " threads";
+    for (std::size_t i = 0; i <= 3; ++i) EXPECT_EQ(ran[i].load(), 1) << "task " << i << ", threads " << threads;
   }
 }
 

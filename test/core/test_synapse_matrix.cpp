@@ -130,6 +130,9 @@ TEST(SynapseMatrix, DenseRowsMeansEveryTargetOnceInTargetOrder) {
   EXPECT_FALSE(build(per_synapse, false).dense_rows());
   EXPECT_FALSE(build(one_delay, true).dense_rows());
   EXPECT_FALSE(SynapseMatrix(3, 2, std::vector<Synapse>{}).dense_rows());
+  // As many synapses as a dense matrix, each row in target order, but source 0 holds two copies of
+  // its one synapse and source 2 none: the rows are not whole.
+  EXPECT_FALSE(SynapseMatrix(3, 1, std::vector<Synapse>{{0, 0, 1.f, 0}, {0, 0, 2.f, 0}, {1, 0, 4.f, 0}}).dense_rows());
 }
 
 TEST(SynapseMatrix, EmptyMatrix) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -90,6 +91,43 @@ TEST(ModelErrors, EulerTimeConstantShorterThanTheStep) {
   EXPECT_NO_THROW(partition.add_population<LifCond>("inh", 2, p));
 }
 
+TEST(ModelErrors, MembraneTimeConstantShorterThanTheStep) {
+  // The conductance membranes are stepped by forward Euler whatever the conductances' method.
+  Partition partition;  // dt = 0.1 ms
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, {.tau_m_ms = 0.06}); }),
+              AllOf(HasSubstr("tau_m_ms"), HasSubstr("0.06"), HasSubstr("dt = 0.1")));
+  EXPECT_THAT(
+      message_of<ParameterError>([&] { partition.add_population<LifCondAdaptive>("exc", 2, {.tau_m_ms = 0.06}); }),
+      AllOf(HasSubstr("tau_m_ms"), HasSubstr("0.06"), HasSubstr("dt = 0.1")));
+  // theta decays by forward Euler too: a factor 1 - dt / tau_theta below zero would flip its sign.
+  EXPECT_THAT(
+      message_of<ParameterError>([&] { partition.add_population<LifCondAdaptive>("exc", 2, {.tau_theta_ms = 0.05}); }),
+      AllOf(HasSubstr("tau_theta_ms"), HasSubstr("0.05"), HasSubstr("dt = 0.1")));
+}
+
+TEST(ModelErrors, DurationsBeyondWhatANeuronCanCount) {
+  Partition partition;  // dt = 0.1 ms: 3e8 ms is 3e9 steps, beyond 32 bits
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, {.refractory_ms = 3e8}); }),
+              AllOf(HasSubstr("refractory_ms"), HasSubstr("300000000"), HasSubstr("'inh'")));
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { partition.add_population<LifCondAdaptive>("exc", 2, {.timer_threshold_ms = 2e7}); }),
+              AllOf(HasSubstr("timer_threshold_ms"), HasSubstr("20000000"), HasSubstr("'exc'")));
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.run(INFINITY); }), AllOf(HasSubstr("inf"), HasSubstr("ms")));
+  EXPECT_THAT(message_of<ParameterError>([&] { Partition bad({.dt_ms = INFINITY}); }),
+              AllOf(HasSubstr("dt_ms"), HasSubstr("inf")));
+}
+
+TEST(ModelErrors, StdpTimeConstantTooLongToTabulate) {
+  Partition p;
+  auto& source = p.add_population<SpikeListSource>("source", 2);
+  auto& target = p.add_population<LifCond>("target", 2);
+  EXPECT_THAT(message_of<ParameterError>([&] {
+                p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(2, 2)},
+                          TraceStdp{TraceStdp::Parameters{.tau_post2_ms = 1e7}});
+              }),
+              AllOf(HasSubstr("tau_post2_ms"), HasSubstr("10000000"), HasSubstr("at most 100000")));
+}
+
 TEST(ModelErrors, StdpParameters) {
   using P = TraceStdp::Parameters;
   const std::vector<std::pair<const char*, std::function<void(P&, double)>>> taus{
@@ -145,7 +183,11 @@ TEST_F(ConnectivityErrors, NegativeDelay) {
   delays(2, 1) = -0.5f;
   EXPECT_THAT(message_of<ParameterError>(
                   [&] { p.connect(source, target, "ge", Dense{Eigen::MatrixXf::Ones(3, 4), delays}); }),
-              AllOf(HasSubstr("delay_ms"), HasSubstr("-0.5")));
+              AllOf(HasSubstr("delays_ms(2, 1)"), HasSubstr("-0.5"), HasSubstr("source -> target")));
+  EXPECT_THAT(message_of<ParameterError>([&] {
+                p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}, {0.f, -0.3f, 0.f}});
+              }),
+              AllOf(HasSubstr("delays_ms[1]"), HasSubstr("-0.3"), HasSubstr("source -> target")));
   EXPECT_THAT(message_of<ParameterError>([&] { p.connect(source, other, "ge", OneToOne{1.0f, -2.0}); }),
               AllOf(HasSubstr("delay_ms"), HasSubstr("-2")));
 }
@@ -171,10 +213,15 @@ TEST_F(ConnectivityErrors, SparseArraysThatDisagree) {
   EXPECT_THAT(message_of<ParameterError>(
                   [&] { p.connect(source, target, "ge", Sparse{{0, 2, 1, 3}, {0, 1, 2}, {1.f, 1.f, 1.f}}); }),
               AllOf(HasSubstr("row_offsets"), HasSubstr("2 then 1")));
+  // Offsets must start at 0: the targets before the first would belong to no source.
+  EXPECT_THAT(message_of<ParameterError>(
+                  [&] { p.connect(source, target, "ge", Sparse{{1, 2, 3, 4}, {0, 1, 2, 3}, {1.f, 1.f, 1.f, 1.f}}); }),
+              AllOf(HasSubstr("row_offsets starts at 1"), HasSubstr("expected 0"), HasSubstr("source -> target")));
   // Targets must exist.
   EXPECT_THAT(message_of<ParameterError>(
                   [&] { p.connect(source, target, "ge", Sparse{{0, 1, 2, 3}, {0, 9, 2}, {1.f, 1.f, 1.f}}); }),
-              AllOf(HasSubstr("target 9"), HasSubstr("< 4")));
+              AllOf(HasSubstr("targets[1] = 9"), HasSubstr("source 1"), HasSubstr("< 4"),
+                    HasSubstr("source -> target")));
   EXPECT_TRUE(p.projections().empty());
 }
 
@@ -195,6 +242,14 @@ TEST(ModelErrors, PoissonRates) {
   const std::vector<float> negative{1.f, 2.f, -2.5f, 4.f, 5.f};
   EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_rates(negative); }),
               AllOf(HasSubstr("rate"), HasSubstr("-2.5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_all(-5.f); }),
+              AllOf(HasSubstr("rate"), HasSubstr("-5")));
+  EXPECT_THAT(message_of<ParameterError>([&] { input.state().set_all(INFINITY); }),
+              AllOf(HasSubstr("finite"), HasSubstr("inf")));
+  EXPECT_EQ(input.read(0, 0), 0.0);  // a refused rate leaves the rates as they were
+  auto& drive = p.add_population<RateSource>("drive", 2);
+  EXPECT_THAT(message_of<ParameterError>([&] { drive.state().set_all(-5.f); }),
+              AllOf(HasSubstr("rate"), HasSubstr("-5")));
   EXPECT_THAT(message_of<ParameterError>([&] { p.add_population<PoissonSource>("bad", 2, {.initial_rate_hz = -1.0}); }),
               AllOf(HasSubstr("initial_rate_hz"), HasSubstr("-1"), HasSubstr("'bad'")));
 }

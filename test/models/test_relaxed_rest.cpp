@@ -149,6 +149,26 @@ TEST(RelaxedRest, ANeuronAbleToFireAtRestKeepsItStepping) {
   EXPECT_EQ(float_bits(a.state().v), float_bits(b.state().v));
 }
 
+TEST(RelaxedRest, ANegativeThetaRisingTowardsZeroKeepsItStepping) {
+  // theta = -6 mV decaying towards 0 while learning: the threshold rises from -66 to about -64.9 mV
+  // over the stretch, above the resting -65 only at its end. v rises from -70 towards rest and
+  // crosses the early, lower threshold after ~25 ms, so the stretch is not quiet.
+  const LifCondAdaptive::Parameters rising{.v_thresh_mv = -40, .theta_offset_mv = 20, .tau_m_ms = 10,
+                                           .v_init_mv = -70, .theta_init_mv = -6, .tau_theta_ms = 1000,
+                                           .timer_threshold_ms = 0};
+  Partition relaxed({.dt_ms = kDt}), stepped({.dt_ms = kDt});
+  auto& a = relaxed.add_population<LifCondAdaptive>("exc", 1, rising);
+  auto& b = stepped.add_population<LifCondAdaptive>("exc", 1, rising);
+  auto& relaxed_counts = relaxed.monitor_spike_counts(a);
+  auto& stepped_counts = stepped.monitor_spike_counts(b);
+  relaxed.set_learning(true);
+  stepped.set_learning(true);
+  relaxed.run_steps_relaxed(2000);
+  stepped.run_steps(2000);
+  EXPECT_GT(stepped_counts.total(), 0u);
+  EXPECT_EQ(relaxed_counts.total(), stepped_counts.total());
+}
+
 TEST(RelaxedRest, AModelWithoutAClosedFormIsNeverQuiet) {
   Partition partition({.dt_ms = kDt});
   partition.add_population<test_models::Izhikevich>("izh", 4);

@@ -11,7 +11,8 @@
 namespace neuroshard {
 
 // Calls task(i) for i in [0, n) on `threads` workers (0: all hardware threads). Tasks are taken
-// in index order; the first exception thrown by a task is rethrown after all workers stop.
+// in index order. If tasks throw, every task before the first that threw (by index) still runs,
+// and that task's exception is rethrown after all workers stop: the error one thread would give.
 void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& task);
 
 unsigned resolve_threads(unsigned requested);

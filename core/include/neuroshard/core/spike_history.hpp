@@ -31,12 +31,11 @@ class SpikeHistory {
   // The spikes emitted at step t; valid for the last depth() stored steps.
   std::span<const Index> at(Step t) const { return slots_[slot_of(t)]; }
 
-  // Walks from step t one step at a time, back or forward, without a division per step (hot loops).
+  // Walks forward from step t one step at a time, without a division per step.
   class Cursor {
    public:
     Cursor(const SpikeHistory& history, Step t) : history_(history), slot_(history.slot_of(t)) {}
     std::span<const Index> spikes() const { return history_.slots_[slot_]; }
-    void back() { slot_ = slot_ == 0 ? history_.slots_.size() - 1 : slot_ - 1; }
     void forward() { slot_ = slot_ + 1 == history_.slots_.size() ? 0 : slot_ + 1; }
 
    private:

@@ -13,7 +13,7 @@
 namespace neuroshard::models {
 
 namespace detail {
-std::uint16_t delay_steps(double delay_ms, const TimeGrid& time);
+std::uint16_t delay_steps(double delay_ms, const TimeGrid& time, const char* what);  // named `what` in errors
 
 template <class... Rule>
 auto make_matrix_projection(const ProjectionSite& site, SynapseMatrix matrix, Rule&&... rule) {

@@ -1,6 +1,8 @@
 #pragma once
 // How a linear decay dx/dt = -x / tau is advanced by one step.
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string_view>
 
 #include "neuroshard/core/error.hpp"
@@ -12,19 +14,29 @@ enum class Integration {
   Exponential,  // x *= exp(-dt / tau): exact for the decay
 };
 
+// Refuses a time constant (named `what`) that forward Euler cannot step with dt: the step would
+// overshoot the fixed point.
+inline void require_euler_stable(std::string_view what, double tau_ms, double dt_ms) {
+  require_positive(what, tau_ms);
+  if (dt_ms > tau_ms)
+    fail_parameter("{} = {} ms is shorter than dt = {} ms: forward Euler would be unstable "
+                   "(use Integration::Exponential or a smaller dt)", what, tau_ms, dt_ms);
+}
+
 // Per-step factor of a decay with time constant tau_ms; validates tau (named `what`).
 inline double decay_factor(Integration method, double tau_ms, double dt_ms, std::string_view what) {
   require_positive(what, tau_ms);
   if (method == Integration::Exponential) return std::exp(-dt_ms / tau_ms);
-  if (dt_ms > tau_ms)
-    fail_parameter("{} = {} ms is shorter than dt = {} ms: forward Euler would be unstable "
-                   "(use Integration::Exponential or a smaller dt)", what, tau_ms, dt_ms);
+  require_euler_stable(what, tau_ms, dt_ms);
   return 1.0 - dt_ms / tau_ms;
 }
 
-// Whole steps of a duration, validated and named.
-inline std::int32_t duration_steps(double duration_ms, double dt_ms, std::string_view what) {
+// Whole steps of a duration, validated and named; step counts are 32-bit in the models' state.
+inline std::int32_t duration_steps(double duration_ms, double dt_ms, std::string_view what,
+                                   std::int32_t most = std::numeric_limits<std::int32_t>::max()) {
   require_non_negative(what, duration_ms);
+  if (!(duration_ms / dt_ms <= most))
+    fail_parameter("{} = {} ms is more than the {} steps of {} ms a neuron can count", what, duration_ms, most, dt_ms);
   return static_cast<std::int32_t>(std::llround(duration_ms / dt_ms));
 }
 

@@ -43,7 +43,7 @@ struct LifCond {
   };
 
   static Constants derive(const Parameters& p, double dt) {
-    require_positive("tau_m_ms", p.tau_m_ms);
+    require_euler_stable("tau_m_ms", p.tau_m_ms, dt);  // the membrane is stepped by forward Euler
     return {{static_cast<float>(dt / p.tau_m_ms), float(p.e_rest_mv), float(p.e_exc_mv), float(p.e_inh_mv),
              float(decay_factor(p.conductances, p.tau_ge_ms, dt, "tau_ge_ms")),
              float(decay_factor(p.conductances, p.tau_gi_ms, dt, "tau_gi_ms"))},

@@ -56,19 +56,24 @@ struct LifCondAdaptive {
   };
 
   static Constants derive(const Parameters& p, double dt) {
+    require_euler_stable("tau_m_ms", p.tau_m_ms, dt);  // the membrane is stepped by forward Euler
     Constants c{};
     c.membrane = {static_cast<float>(dt / p.tau_m_ms), float(p.e_rest_mv), float(p.e_exc_mv), float(p.e_inh_mv),
                   float(decay_factor(p.conductances, p.tau_ge_ms, dt, "tau_ge_ms")),
                   float(decay_factor(p.conductances, p.tau_gi_ms, dt, "tau_gi_ms"))};
-    require_positive("tau_m_ms", p.tau_m_ms);
     c.v_reset = float(p.v_reset_mv);
     c.threshold_base = float(p.v_thresh_mv - p.theta_offset_mv);
     c.refractory_steps = duration_steps(p.refractory_ms, dt, "refractory_ms");
     require_positive("timer_rate", p.timer_rate);
     require_non_negative("timer_threshold_ms", p.timer_threshold_ms);
-    c.timer_steps = static_cast<std::int32_t>(std::floor(p.timer_threshold_ms / (p.timer_rate * dt) + 1e-9));
-    c.theta_decay = 1.0 - dt / p.tau_theta_ms;
-    require_positive("tau_theta_ms", p.tau_theta_ms);
+    // The timer counts steps since the last spike up to kSinceCap; a threshold at or beyond it
+    // would never be passed again.
+    const double timer_steps = std::floor(p.timer_threshold_ms / (p.timer_rate * dt) + 1e-9);
+    if (!(timer_steps < kSinceCap))
+      fail_parameter("timer_threshold_ms = {} at timer_rate {} is {} steps of {} ms, expected fewer than {}",
+                     p.timer_threshold_ms, p.timer_rate, timer_steps, dt, kSinceCap);
+    c.timer_steps = static_cast<std::int32_t>(timer_steps);
+    c.theta_decay = decay_factor(Integration::Euler, p.tau_theta_ms, dt, "tau_theta_ms");
     require_non_negative("theta_plus_mv", p.theta_plus_mv);
     c.theta_plus = p.theta_plus_mv;
     return c;
@@ -113,13 +118,15 @@ struct LifCondAdaptive {
   }
 
   // Quiet when no neuron can reach its threshold as it relaxes, whatever its timer: theta only
-  // decays while relaxing, so the threshold at the end of the stretch is its lowest.
+  // decays towards zero while relaxing, so its lowest value over the stretch is at one end.
   static bool quiet(const State& s, const Constants& c, const StepContext& ctx, Step steps) {
     if (!conductances_quiet(s.v.size(), s.ge.data(), s.gi.data())) return false;
     const double decay = ctx.learning ? std::pow(c.theta_decay, static_cast<double>(steps)) : 1.0;
-    const auto gain = static_cast<float>(s.theta_gain * decay);
-    for (std::size_t i = 0; i < s.v.size(); ++i)
-      if (!stays_below(s.v[i], c.membrane.e_rest, s.theta_scaled[i] * gain + c.threshold_base)) return false;
+    const auto gain_now = static_cast<float>(s.theta_gain), gain_end = static_cast<float>(s.theta_gain * decay);
+    for (std::size_t i = 0; i < s.v.size(); ++i) {
+      const float lowest_theta = std::min(s.theta_scaled[i] * gain_now, s.theta_scaled[i] * gain_end);
+      if (!stays_below(s.v[i], c.membrane.e_rest, lowest_theta + c.threshold_base)) return false;
+    }
     return true;
   }
   static void relax(State& s, const Constants& c, const StepContext& ctx, Step steps) {

@@ -52,7 +52,7 @@ struct PoissonSource {
       redraw = true;
     }
     void set_all(float rate) {
-      std::fill(rate_hz.begin(), rate_hz.end(), rate);
+      assign_all_rates(rate_hz, rate, "poisson");
       redraw = true;
     }
   };

@@ -47,12 +47,12 @@ class TraceStdp {
   const Parameters& parameters() const { return p_; }
 
   void attach(const SynapseMatrix& m, const TimeGrid& time) {
-    pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms());
-    post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms());
+    pre_table_ = decay_table(p_.tau_pre_ms, time.dt_ms(), "tau_pre_ms");
+    post1_table_ = decay_table(p_.tau_post1_ms, time.dt_ms(), "tau_post1_ms");
     const double scale = static_cast<int>(p_.pre_sign) * p_.nu_pre;
     pre_increment_table_.clear();
     for (double post1 : post1_table_) pre_increment_table_.push_back(static_cast<float>(scale * post1));
-    post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms());
+    post2_table_ = decay_table(p_.tau_post2_ms, time.dt_ms(), "tau_post2_ms");
     if (m.groups() > UINT32_MAX)
       fail_parameter("trace STDP: {} delay groups (sources x (max delay + 1)), expected at most 2^32 - 1", m.groups());
     last_arrival_.assign(m.groups(), kNeverArrived);
@@ -243,7 +243,11 @@ class TraceStdp {
     epoch_ += shift;
   }
 
-  static std::vector<double> decay_table(double tau_ms, double dt_ms) {
+  // exp(-n dt / tau) for every step n until it falls below 1e-12 (~28 time constants), then 0.
+  static std::vector<double> decay_table(double tau_ms, double dt_ms, const char* what) {
+    if (!(tau_ms / dt_ms <= kMostStepsPerTau))
+      fail_parameter("trace STDP: {} = {} ms is {} steps of {} ms, expected at most {} (its trace is tabulated "
+                     "per step)", what, tau_ms, tau_ms / dt_ms, dt_ms, kMostStepsPerTau);
     std::vector<double> table;
     for (Step n = 0;; ++n) {
       const double value = std::exp(-static_cast<double>(n) * dt_ms / tau_ms);
@@ -256,6 +260,9 @@ class TraceStdp {
   static double trace(const std::vector<double>& table, Step elapsed) {
     return elapsed >= 0 && elapsed < static_cast<Step>(table.size()) ? table[static_cast<std::size_t>(elapsed)] : 0.0;
   }
+
+  // A table of 28 x 10^5 entries, 22 MB; the reference's time constants take 200-400 steps.
+  static constexpr double kMostStepsPerTau = 1e5;
 
   Parameters p_;
   std::vector<double> pre_table_, post1_table_, post2_table_;
