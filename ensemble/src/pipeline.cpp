@@ -91,6 +91,27 @@ json read_json(const fs::path& file, const std::string& needed_by) {
   }
 }
 
+// calibration.json as the calibrate stage wrote it, checked field by field: theta_h a count,
+// chosen_on a text, curve a list, and the fusion rule the configuration asks for.
+json read_calibration(const fs::path& file, const std::string& needed_by, std::string_view fusion) {
+  json calibration = read_json(file, needed_by);
+  const auto refuse = [&](const char* field, const std::string& expected) {
+    throw DataError(fmt::format("{}: field '{}' is {}, expected {}", file.string(), field,
+                                calibration.is_object() && calibration.contains(field) ? calibration[field].dump()
+                                                                                       : std::string("missing"),
+                                expected));
+  };
+  if (!calibration.is_object()) throw DataError(fmt::format("{}: expected a JSON object", file.string()));
+  const json* theta_h = calibration.contains("theta_h") ? &calibration["theta_h"] : nullptr;
+  if (!theta_h || !theta_h->is_number_unsigned() || theta_h->get<std::uint64_t>() > UINT32_MAX)
+    refuse("theta_h", "a spike count in 0 .. 2^32 - 1");
+  if (!calibration.contains("chosen_on") || !calibration["chosen_on"].is_string()) refuse("chosen_on", "a text");
+  if (!calibration.contains("curve") || !calibration["curve"].is_array()) refuse("curve", "a list");
+  if (!calibration.contains("fusion") || calibration["fusion"] != std::string(fusion))
+    refuse("fusion", fmt::format("\"{}\", the configuration's fusion rule (run the calibrate stage again)", fusion));
+  return calibration;
+}
+
 // One expert's answers for the fusion; first spikes go along when the pass kept them.
 ExpertAnswers answers_of(const ExpertConfig& config, const ExpertModel& model, const Responses& responses,
                          std::span<const std::uint32_t> activity) {
@@ -280,9 +301,18 @@ fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
 std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
   std::uint64_t h = stable_hash(fmt::format("{} {} {} {} {} {}", config_.expert.hash(), config_.seed, b.index,
                                             b.places.first, b.places.last, pass));
+  // The images themselves, not only their names: every traverse of a route uses the same names.
+  // The record passes present the first reference traverse, the query passes the queries.
+  const std::vector<PlaceImage>& shown =
+      std::string_view(pass).starts_with("record") ? data_->references.front() : data_->queries;
   const PlaceRange& range = block_set(b);
-  for (std::size_t p = range.first; p < range.last; ++p) h = stable_hash(data_->names[p], h);
-  return h;
+  for (std::size_t p = range.first; p < range.last; ++p) {
+    h = stable_hash(data_->names[p], h);
+    h = stable_hash(std::span<const std::uint8_t>(shown[p]), h);
+  }
+  // A calibrated input gain scales every rate the expert sees.
+  const auto& gain = config_.expert.input_gain;
+  return stable_hash(std::span(reinterpret_cast<const std::uint8_t*>(gain.data()), gain.size() * sizeof(float)), h);
 }
 
 void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
@@ -459,7 +489,9 @@ void VprPipeline::evaluate() {
   if (comm_.is_root()) discard_results(out_);
   const auto start = Clock::now();
   // calibration.json is read by rank 0, which sends theta_h to the others.
-  const json calibration = comm_.is_root() ? read_json(out_ / "calibration.json", "evaluate") : json::object();
+  const json calibration = comm_.is_root()
+                               ? read_calibration(out_ / "calibration.json", "evaluate", to_string(config_.fusion))
+                               : json::object();
   const auto calibrated = static_cast<std::uint32_t>(std::stoul(
       comm_.broadcast(comm_.is_root() ? std::to_string(calibration.at("theta_h").get<std::uint32_t>()) : "")));
   theta_h_ = config_.test_theta_h(calibrated);
@@ -633,8 +665,7 @@ void VprPipeline::evaluate() {
   results_.clear();
   for (const auto& [tolerance, suffix] : truths) {
     const GroundTruth truth = block_truth(data_->truth_file, config_.test, tolerance);
-    const std::string described = config_.truth_file ? fmt::format("ground-truth file {}", config_.truth_file->string())
-                                                     : fmt::format("same place index, tolerance {}", tolerance);
+    const std::string described = truth_description(tolerance);
     for (const Scored& m : methods)
       results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.ranked, truth, m.silent),
                           m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION});
@@ -689,10 +720,15 @@ void VprPipeline::evaluate() {
   write_report(out_, results_);
 }
 
+std::string VprPipeline::truth_description(std::size_t tolerance) const {
+  return config_.truth_file ? fmt::format("ground-truth file {}", config_.truth_file->string())
+                            : fmt::format("same place index, tolerance {}", tolerance);
+}
+
 VprPipeline::TestSet VprPipeline::test_set() {
   load_data();
   TestSet set;
-  const json calibration = read_json(out_ / "calibration.json", "the test set");
+  const json calibration = read_calibration(out_ / "calibration.json", "the test set", to_string(config_.fusion));
   set.theta_h = config_.test_theta_h(calibration.at("theta_h").get<std::uint32_t>());
   set.experts = load_experts(false, false);
   for (const Responses& record : responses(false, Pass::Record, "record", false))
@@ -711,10 +747,11 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
   for (std::size_t i = 0; i < set.experts.size(); ++i) answers.push_back({&set.experts[i], &query_counts[i], set.activity[i]});
   const std::size_t n = config_.test.size();
   const FusedScores fused = fuse(answers, config_.test.first, n, set.theta_h, config_.fusion, n);
+  // The truth of the evaluate stage, so that scores of other answers compare with its results.
   return {config_.protocol,
           method,
-          fmt::format("same place index, tolerance {}", config_.tolerance),
-          ensemble::evaluate(fused.scores, GroundTruth::index_aligned(n, n, config_.tolerance), fused.silent),
+          truth_description(config_.tolerance),
+          ensemble::evaluate(fused.scores, block_truth(data_->truth_file, config_.test, config_.tolerance), fused.silent),
           {{"theta_h", set.theta_h, "calibration.json"}},
           config_.seed,
           {},

@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
+#include "neuroshard/ensemble/responses.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
 
 namespace neuroshard::ensemble {
@@ -324,6 +326,51 @@ TEST_F(Pipeline, ExpertsOfAnotherConfigurationAreRefusedAndNoResultsAreLeft) {
   EXPECT_FALSE(fs::exists(out / "diagnostics.json"));
 }
 
+TEST_F(Pipeline, CountsOfOtherImagesWithTheSameNamesAreRefused) {
+  const fs::path out = copy_of_first("other-queries");
+  // The reference traverse as the queries: the same file names, other pixels. The experts and
+  // the record pass still fit; the recorded query counts do not.
+  std::string text = config_text();
+  text.replace(text.find("corridor/query"), 14, "corridor/ref");
+  try {
+    VprPipeline(parse_protocol_config(text, "toml", "tiny.toml", "/"), out).run();
+    ADD_FAILURE() << "query counts of other images were used";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find((out / "counts").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("query-"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("other images"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+}
+
+TEST_F(Pipeline, AWrongCalibrationFileIsNamedWithItsField) {
+  const fs::path out = copy_of_first("bad-calibration");
+  json good = json::parse(read(out / "calibration.json"));
+  const auto expect_refused = [&](const json& calibration, const std::string& field, const std::string& shown) {
+    std::ofstream(out / "calibration.json") << calibration.dump();
+    try {
+      VprPipeline(tiny_config(), out).evaluate();
+      ADD_FAILURE() << "calibration accepted: " << calibration.dump();
+    } catch (const DataError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find((out / "calibration.json").string()), std::string::npos) << message;
+      EXPECT_NE(message.find("field '" + field + "' is " + shown), std::string::npos) << message;
+    }
+    EXPECT_FALSE(fs::exists(out / "results.json"));
+  };
+  json bad = good;
+  bad["theta_h"] = -3;
+  expect_refused(bad, "theta_h", "-3");
+  bad = good;
+  bad.erase("chosen_on");
+  expect_refused(bad, "chosen_on", "missing");
+  bad = good;
+  bad["fusion"] = "first-spike";  // calibrated for another rule than the configuration's
+  expect_refused(bad, "fusion", "\"first-spike\"");
+  std::ofstream(out / "calibration.json") << good.dump();
+  EXPECT_NO_THROW(VprPipeline(tiny_config(), out).evaluate());
+}
+
 TEST_F(Pipeline, ExpertsOfAnotherSeedOrOtherPlacesAreRefused) {
   const fs::path out = copy_of_first("other-seed");
   std::string text = config_text();
@@ -378,6 +425,31 @@ TEST_F(Pipeline, AGroundTruthFileGivesTheNumbersOfTheToleranceItEncodes) {
   EXPECT_EQ(with_file, with_tolerance);
   EXPECT_EQ(json::parse(read(out / "results.json")).at("results")[0].at("ground_truth"),
             "ground-truth file " + truth.string());
+}
+
+TEST_F(Pipeline, ScoringOtherAnswersUsesTheGroundTruthFileAsTheEvaluateStageDoes) {
+  // A truth file wider than the configured tolerance: a query matches the places within 2.
+  const fs::path truth = root_ / "truth-2.csv";
+  {
+    std::ofstream csv(truth);
+    constexpr int kPlaces = 111;
+    for (int q = 0; q < kPlaces; ++q)
+      for (int p = 0; p < kPlaces; ++p) csv << (std::abs(q - p) <= 2 ? '1' : '0') << (p + 1 < kPlaces ? ',' : '\n');
+  }
+  const ProtocolConfig config = tiny_config("", "file = \"" + truth.string() + "\"");
+  VprPipeline pipeline(config, root_ / "truth-file-2", {}, root_ / "first" / "experts");
+  pipeline.run();
+  // The float answers scored again must give the evaluate stage's regularised result.
+  const VprPipeline::TestSet set = pipeline.test_set();
+  std::vector<SpikeCounts> answers;
+  for (const ExpertModel& expert : set.experts) answers.push_back(respond(config.expert, expert, set.queries, Pass::Query).counts);
+  const MethodResult scored = pipeline.score("again", answers, set);
+  const auto regularised = std::find_if(pipeline.results().begin(), pipeline.results().end(),
+                                        [](const MethodResult& r) { return r.method == "ensemble-snn (regularised)"; });
+  ASSERT_NE(regularised, pipeline.results().end());
+  EXPECT_EQ(scored.ground_truth, "ground-truth file " + truth.string());
+  EXPECT_EQ(scored.evaluation.correct, regularised->evaluation.correct);
+  EXPECT_EQ(scored.evaluation.p_at_100r, regularised->evaluation.p_at_100r);
 }
 
 TEST_F(Pipeline, AGroundTruthFileOfTheWrongShapeIsNamedBeforeTraining) {

@@ -83,6 +83,7 @@ class VprPipeline {
   std::filesystem::path expert_file(const Block& b) const;
   std::filesystem::path counts_file(const Block& b, const char* pass) const;
   std::uint64_t counts_hash(const Block& b, const char* pass) const;
+  std::string truth_description(std::size_t tolerance) const;  // as results name their ground truth
   std::vector<ExpertModel> load_experts(bool calibration, bool own_only = true) const;
   // Runs (or loads, when already on disk) one pass for the chosen blocks.
   std::vector<Responses> responses(bool calibration, Pass pass, const std::string& stage, bool own_only = true);
