@@ -34,11 +34,9 @@ ExpertModel initial_expert(const ExpertConfig& config, std::uint64_t seed, std::
   return model;
 }
 
-namespace {
 bool uses_mean_drive(const ExpertConfig& config, Pass pass) {
   return pass != Pass::Train && config.query.mode == QueryMode::MeanDrive;
 }
-}  // namespace
 
 Step presentation_steps(const ExpertConfig& config, Pass pass) {
   if (uses_mean_drive(config, pass)) return TimeGrid(config.query.dt_ms).steps(config.query.stimulus_ms);

@@ -319,7 +319,11 @@ void VprPipeline::record_stage_time(const std::string& stage, double seconds) {
   seconds = comm_.max(seconds);
   if (!comm_.is_root()) return;
   json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "stage timing") : json::object();
-  stages[stage] = seconds;
+  // Training and recording resume from their files, so an interrupted stage's time is the sum of
+  // its invocations; calibrate and evaluate redo all their work each time.
+  const bool resumes = stage == "train" || stage == "record";
+  const json* before = stages.contains(stage) ? &stages[stage] : nullptr;
+  stages[stage] = resumes && before && before->is_number() ? before->get<double>() + seconds : seconds;
   fs::create_directories(out_);
   write_file_atomically(out_ / "stages.json", stages.dump(2));
 }
@@ -751,7 +755,8 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
   return {config_.protocol,
           method,
           truth_description(config_.tolerance),
-          ensemble::evaluate(fused.scores, block_truth(data_->truth_file, config_.test, config_.tolerance), fused.silent),
+          ensemble::evaluate(fused.scores, block_truth(data_->truth_file, config_.test, config_.tolerance),
+                             fused.silent),
           {{"theta_h", set.theta_h, "calibration.json"}},
           config_.seed,
           {},

@@ -1,5 +1,8 @@
 #include "neuroshard/ensemble/protocol_config.hpp"
 
+#include "neuroshard/ensemble/expert.hpp"
+#include "neuroshard/ensemble/responses.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -51,6 +54,9 @@ class Table {
     return value;
   }
   std::size_t count(const std::string& key, std::size_t fallback, std::size_t min, std::size_t max) {
+    // Beyond int64 a value would wrap in the conversion below: report it as written.
+    if (node_.contains(key) && node_.at(key).is_number_unsigned() && node_.at(key).get<std::uint64_t>() > max)
+      fail_field(key, fmt::format("is {}, expected an integer in [{}, {}]", node_.at(key).dump(), min, max));
     const auto value = get<std::int64_t>(key, static_cast<std::int64_t>(fallback));
     if (value < static_cast<std::int64_t>(min) || value > static_cast<std::int64_t>(max))
       fail_field(key, fmt::format("is {}, expected an integer in [{}, {}]", value, min, max));
@@ -66,7 +72,11 @@ class Table {
     if (!node_.contains(key)) fail_field(key, "is missing");
     return node_.at(key);
   }
-  bool has(const std::string& key) const { return node_.contains(key); }
+  // A key asked about is a known one, so that the list of an unknown field's alternatives holds it.
+  bool has(const std::string& key) {
+    used_.insert(key);
+    return node_.contains(key);
+  }
 
   // A string field naming one of a fixed set of values; the first is the default. A value not in
   // the set is reported with the whole set, each with its note (e.g. which one the reference uses).
@@ -343,6 +353,20 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
     ev->finish();
   }
   top.finish();
+  // Recorded first-spike times are 16-bit steps: a longer presentation fails here, not after training.
+  for (const Pass pass : {Pass::Record, Pass::Query}) {
+    const Step steps = presentation_steps(c.expert, pass);
+    if (steps < kNoFirstSpike) continue;
+    const std::string fields = uses_mean_drive(c.expert, pass)
+                                   ? fmt::format("variants.query_stimulus_ms = {} at variants.query_dt_ms = {}",
+                                                 c.expert.query.stimulus_ms, c.expert.query.dt_ms)
+                                   : fmt::format("training.stimulus_ms + training.rest_ms = {} + {} at "
+                                                 "network.dt_ms = {}",
+                                                 c.expert.stimulus_ms, c.expert.rest_ms, c.expert.dt_ms);
+    throw ConfigError(fmt::format("{}: {} make presentations of {} steps, expected at most {} (first-spike times are "
+                                  "recorded in 16 bits)",
+                                  origin, fields, steps, kNoFirstSpike - 1));
+  }
   return c;
 }
 

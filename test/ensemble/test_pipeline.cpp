@@ -189,8 +189,13 @@ TEST_F(Pipeline, ASecondRunResumesWithoutRetrainingAndGivesTheSameNumbers) {
   VprPipeline again(tiny_config(), out, [&](const std::string& stage, std::size_t, std::size_t total) {
     if (stage == "train") train_total = total;
   });
+  const json stages_before = json::parse(read(out / "stages.json"));
   again.run();
   EXPECT_EQ(train_total, 0u);  // nothing left to train
+  // The resumed stages keep the time their work took, plus the time of finding it done.
+  const json stages_after = json::parse(read(out / "stages.json"));
+  for (const char* stage : {"train", "record"})
+    EXPECT_GE(stages_after.at(stage).get<double>(), stages_before.at(stage).get<double>()) << stage;
   EXPECT_EQ(files_in(out / "experts"), experts_before);
   EXPECT_EQ(files_in(out / "counts"), counts_before);
   EXPECT_EQ(result_numbers(out), result_numbers(root_ / "first"));
@@ -442,7 +447,8 @@ TEST_F(Pipeline, ScoringOtherAnswersUsesTheGroundTruthFileAsTheEvaluateStageDoes
   // The float answers scored again must give the evaluate stage's regularised result.
   const VprPipeline::TestSet set = pipeline.test_set();
   std::vector<SpikeCounts> answers;
-  for (const ExpertModel& expert : set.experts) answers.push_back(respond(config.expert, expert, set.queries, Pass::Query).counts);
+  for (const ExpertModel& expert : set.experts)
+    answers.push_back(respond(config.expert, expert, set.queries, Pass::Query).counts);
   const MethodResult scored = pipeline.score("again", answers, set);
   const auto regularised = std::find_if(pipeline.results().begin(), pipeline.results().end(),
                                         [](const MethodResult& r) { return r.method == "ensemble-snn (regularised)"; });

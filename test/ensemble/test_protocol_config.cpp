@@ -299,6 +299,26 @@ INSTANTIATE_TEST_SUITE_P(EveryTable, UnknownFields,
                                            UnknownField{"[regularisation]", "grid = [1]", "regularisation.grid"},
                                            UnknownField{"[evaluation]", "sadd = true", "evaluation.sadd"}));
 
+TEST(ProtocolConfig, AnUnknownFieldListsTheFieldsReadOnlyWhenPresent) {
+  // also_tolerance, theta_test_mv and input_gain_max are looked for, not read, when absent.
+  const std::string tolerance = error_of(edited(kFull, "also_tolerance = 0", "also_tolerence = 0"));
+  EXPECT_CONTAINS(tolerance, "unknown field 'ground_truth.also_tolerence'");
+  EXPECT_CONTAINS(tolerance, "also_tolerance");
+  const std::string variants = error_of(with_line("[variants]", "theta_test = 39"));
+  EXPECT_CONTAINS(variants, "theta_test_mv");
+  EXPECT_CONTAINS(variants, "input_gain_max");
+}
+
+TEST(ProtocolConfig, APresentationTooLongToRecordIsRefusedBeforeTraining) {
+  // 7000 + 100 ms at 0.5 ms: 14200 steps, fine; at 0.1 ms 71000, beyond the 16-bit first-spike steps.
+  EXPECT_NO_THROW(parse(edited(kFull, "stimulus_ms = 300", "stimulus_ms = 7000")));
+  const std::string message = error_of(edited(edited(kFull, "stimulus_ms = 300", "stimulus_ms = 7000"), "dt_ms = 0.5",
+                                              "dt_ms = 0.1"));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "training.stimulus_ms + training.rest_ms = 7000 + 100 at network.dt_ms = 0.1");
+  EXPECT_CONTAINS(message, "71000 steps, expected at most 65534");
+}
+
 TEST(ProtocolConfig, UnknownFieldInsideATraverseAndAnUnknownTable) {
   EXPECT_CONTAINS(error_of(edited(kFull, R"(pattern = "*.jpg" })", R"(pattern = "*.jpg", patern = "x" })")),
                   "unknown field 'data.reference.patern'");
@@ -547,6 +567,9 @@ TEST(ProtocolConfig, JsonReadsTheSameAsToml) {
                   "field 'training.epochs' is 4.5, expected an integer");
   EXPECT_CONTAINS(error_of(edited(json, "\"seed\": 7,", "\"seed\": 7"), "json"), "cfg.json: not valid JSON");
   EXPECT_CONTAINS(error_of("[1, 2]", "json"), "cfg.json: '(top level)' must be a table");
+  // Beyond int64 (TOML refuses it in its parser, JSON does not): as written, not wrapped to -1.
+  EXPECT_CONTAINS(error_of(edited(json, "\"threads\": 2", "\"threads\": 18446744073709551615"), "json"),
+                  "field 'threads' is 18446744073709551615, expected an integer in [0, 1024]");
   // A number beyond the range of a double is refused as invalid JSON, not let through as another error.
   EXPECT_CONTAINS(error_of(R"({"protocol": "p", "seed": 3333E33333})", "json"), "cfg.json: not valid JSON");
 }

@@ -41,6 +41,8 @@ enum class Pass : std::uint64_t { Train = 1, Record = 2, Query = 3 };
 
 // The steps of one presentation (stimulus and rest) in a pass: the range of a first-spike step.
 Step presentation_steps(const ExpertConfig& config, Pass pass);
+// Whether a pass presents its images through the expected input drive (the mean-drive query mode).
+bool uses_mean_drive(const ExpertConfig& config, Pass pass);
 
 class ExpertNetwork {
  public:
