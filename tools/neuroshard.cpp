@@ -12,16 +12,8 @@
 #include "neuroshard/core/error.hpp"
 #include "hw_command.hpp"
 #include "interrupt.hpp"
+#include "one_line.hpp"
 #include "vpr_command.hpp"
-
-namespace {
-// Messages quoted from libraries may hold line breaks; the error stays one line.
-std::string one_line(std::string text) {
-  for (char& c : text)
-    if (c == '\n' || c == '\r') c = ' ';
-  return text;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"neuroshard: event-driven spiking-network simulator"};
@@ -39,13 +31,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "neuroshard: error: " << one_line(e.what()) << " (see --help)\n";
+    std::cerr << "neuroshard: error: " << neuroshard::tools::one_line(e.what()) << " (see --help)\n";
     return 2;
   } catch (const neuroshard::tools::Interrupted& e) {
-    std::cerr << "neuroshard: " << one_line(e.what()) << "\n";
+    std::cerr << "neuroshard: " << neuroshard::tools::one_line(e.what()) << "\n";
     return 130;
   } catch (const std::exception& e) {
-    std::cerr << "neuroshard: error: " << one_line(e.what()) << "\n";
+    std::cerr << "neuroshard: error: " << neuroshard::tools::one_line(e.what()) << "\n";
     return 1;
   }
   return 0;

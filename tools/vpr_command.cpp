@@ -16,6 +16,7 @@
 #include "neuroshard/ensemble/report.hpp"
 #include "command_setup.hpp"
 #include "interrupt.hpp"
+#include "one_line.hpp"
 
 namespace neuroshard::tools {
 
@@ -32,12 +33,6 @@ struct VprOptions {
   std::string query_mode;  // "" keeps the configuration's
   bool no_progress = false;
 };
-
-std::string one_line(std::string text) {
-  for (char& c : text)
-    if (c == '\n' || c == '\r') c = ' ';
-  return text;
-}
 
 void run_stage_on(const ensemble::Communicator& world, const std::string& stage, const VprOptions& options) {
   const fs::path config_file = config_path(options.config);

@@ -1,6 +1,5 @@
 #include "neuroshard/ensemble/model_file.hpp"
 
-#include <boost/crc.hpp>
 #include <fmt/format.h>
 
 #include <bit>
@@ -11,6 +10,7 @@
 #include <optional>
 #include <type_traits>
 
+#include "crc32.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 
 namespace neuroshard::ensemble {
@@ -23,12 +23,6 @@ constexpr char kMagic[8] = {'N', 'S', 'H', 'A', 'R', 'D', '0', '1'};
 enum class Kind : std::uint32_t { Expert = 1, Counts = 2 };
 
 const char* kind_name(Kind kind) { return kind == Kind::Expert ? "trained expert" : "spike counts"; }
-
-std::uint32_t crc32(const std::string& bytes) {
-  boost::crc_32_type crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return crc.checksum();
-}
 
 template <class T>
 void put(std::string& out, const T& value) {

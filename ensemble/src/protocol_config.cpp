@@ -115,7 +115,6 @@ class Table {
     throw ConfigError(fmt::format("{}: '{}' {}", origin_, path_.empty() ? "(top level)" : path_, what));
   }
   std::string name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const std::string& origin() const { return origin_; }
 
  private:
   template <class T>

@@ -1,12 +1,12 @@
 #include "neuroshard/ensemble/result_file.hpp"
 
-#include <boost/crc.hpp>
 #include <fmt/format.h>
 
 #include <fstream>
 #include <iterator>
 #include <string_view>
 
+#include "crc32.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 
 namespace neuroshard::ensemble {
@@ -16,12 +16,6 @@ namespace {
 constexpr std::string_view kChecksumField = "\"checksum\": \"crc32:";
 constexpr std::string_view kZeros = "00000000";
 constexpr int kResultsFormatVersion = 1;
-
-std::uint32_t crc32(std::string_view bytes) {
-  boost::crc_32_type crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return crc.checksum();
-}
 
 }  // namespace
 
