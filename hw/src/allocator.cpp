@@ -183,25 +183,43 @@ PartitionPlan plan_partition(const NetworkGraph& g, const ResourceProfile& profi
       n[p] = std::max<std::size_t>(1, (g.populations[p].size + std::size_t(profile.core.compartments) - 1) /
                                           std::size_t(profile.core.compartments));
   const auto split_of = [&](std::size_t p) -> const Split& { return plan.splits[p]; };
+  std::vector<bool> splittable(pops, false);  // one neuron per core fits (output axons apart)
 
   for (bool changed = true; changed;) {
     for (std::size_t p = 0; p < pops; ++p) {
       const auto& population = g.populations[p];
       if (population.external) continue;
       for (;;) {
-        if (n[p] > population.size)
-          fail_parameter("graph '{}': population '{}' does not fit even one neuron per core of profile '{}'", g.name,
-                         population.name, profile.name);
+        if (n[p] > population.size)  // the last split tried, one neuron per core, is in plan.usage[p]
+          fail_parameter("graph '{}': population '{}' does not fit even one neuron per core of profile '{}': {}",
+                         g.name, population.name, profile.name,
+                         describe(excesses(plan.usage[p], profile.core, check_thresholds), population.size).second);
         plan.splits[p] = make_split(population, n[p], by_threshold);
         plan.usage[p] = part_usage(g, p, plan.splits[p], profile.synapses);
         if (excesses(plan.usage[p], profile.core, check_thresholds).empty()) break;
+        // A part holding a neuron needs at least what that neuron needs alone (its fan-in, a word per
+        // synapse): what one neuron per core exceeds, no split fixes. Fail now, not after trying them all.
+        if (!splittable[p]) {
+          const Split alone = make_split(population, population.size, by_threshold);
+          const auto e = excesses(part_usage(g, p, alone, profile.synapses), profile.core, check_thresholds);
+          std::string detail;
+          for (const auto& x : e)
+            detail += fmt::format("{}{}: needs {} even with one neuron per core, limit {} per core{}",
+                                  detail.empty() ? "" : "; ", x.resource, x.need, x.limit,
+                                  x.resource == "input_axons" ? " (splitting a population does not lower its fan-in)"
+                                                              : "");
+          if (!e.empty())
+            fail_parameter("graph '{}': population '{}' fits no core of profile '{}' however it is split: {}", g.name,
+                           population.name, profile.name, detail);
+          splittable[p] = true;
+        }
         // Cutting runs of synapses only adds headers and rounding, so no split holds fewer bits
         // than one core does: fewer than total / limit cores cannot fit, skip them.
         std::size_t next = n[p] + 1;
         if (n[p] == 1) {
           const auto total = std::size_t(plan.usage[p][0].synapse_bits);
           const auto limit = std::size_t(profile.core.synapse_memory_bits);
-          next = std::max(next, (total + limit - 1) / limit);
+          next = std::max(next, std::min(population.size, (total + limit - 1) / limit));
         }
         n[p] = next;
       }

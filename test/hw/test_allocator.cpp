@@ -106,6 +106,47 @@ TEST(Allocator, CompartmentsAndInputAxonsForceSplits) {
   EXPECT_EQ(r.cores[t.cores[0]].usage.input_axons, 25);
 }
 
+// The message of the ParameterError that allocating `g` raises.
+std::string allocation_error(const NetworkGraph& g, const ResourceProfile& p) {
+  try {
+    allocate_one(g, p);
+  } catch (const ParameterError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Allocator, AFanInNoSplitLowersFailsAtOnceNamingTheResource) {
+  ResourceProfile p = builtin_profile("loihi1");
+  p.core.input_axons = 40;
+  NetworkGraph g{"wide"};
+  const auto in = g.add_population({"input", 30, true});
+  const auto exc = g.add_population({"exc", 20});
+  const auto inh = g.add_population({"inh", 20});
+  g.add_dense("in -> exc", in, exc, k8bit);
+  g.add_all_but_self("inh -> exc", inh, exc, k8bit);
+  // Every part of exc receives every input and every inhibitory neuron: 30 + 20 axons on any
+  // core, and a neuron alone still 30 + 19.
+  const std::string message = allocation_error(g, p);
+  EXPECT_NE(message.find("population 'exc' fits no core of profile 'loihi1' however it is split: input_axons: needs 49 "
+                         "even with one neuron per core, limit 40 per core"), std::string::npos) << message;
+  EXPECT_NE(message.find("does not lower its fan-in"), std::string::npos) << message;
+}
+
+TEST(Allocator, OutputAxonsNoSplitFixesAreNamed) {
+  ResourceProfile p = builtin_profile("loihi1");
+  p.core.compartments = 25;
+  p.core.output_axons = 3;
+  NetworkGraph g{"fan-out"};
+  const auto sender = g.add_population({"p", 2});
+  const auto receiver = g.add_population({"q", 100});
+  g.add_dense("p -> q", sender, receiver, k8bit);
+  // q takes 4 cores, so every p neuron has 4 output axons, even alone on its core.
+  const std::string message = allocation_error(g, p);
+  EXPECT_NE(message.find("population 'p' does not fit even one neuron per core of profile 'loihi1': with 2 cores a "
+                         "core would need 4 output_axons (limit 3)"), std::string::npos) << message;
+}
+
 TEST(Allocator, OutputAxonsSplitTheSender) {
   ResourceProfile p = builtin_profile("loihi1");
   p.core.compartments = 25;
