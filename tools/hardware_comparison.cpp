@@ -53,9 +53,10 @@ std::uint64_t answers_hash(const ensemble::ProtocolConfig& config, const ensembl
   if (run.draw != 0) what += fmt::format(" draw {}", run.draw);
   // The float reference model does not depend on the chip: its answers serve every profile.
   if (backend == hw::Backend::FloatConductance) return ensemble::stable_hash(what, queries_hash);
+  // The whole profile, not its name: a profile file may keep a built-in name and change a limit.
   const auto& q = options.quantiser;
-  return ensemble::stable_hash(fmt::format("{} {} {} {} {} {}", what, profile.name, q.weight_bits, int(q.rounding),
-                                           int(q.thresholds), options.mapping.hw_dt_ms),
+  return ensemble::stable_hash(fmt::format("{} {} {} {} {} {}", what, profile.to_json().dump(), q.weight_bits,
+                                           int(q.rounding), int(q.thresholds), options.mapping.hw_dt_ms),
                                queries_hash);
 }
 

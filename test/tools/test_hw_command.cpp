@@ -173,6 +173,33 @@ TEST_F(HwCommand, ProgrammableNeuronsAddTheConductanceProgramAndPriceIt) {
   EXPECT_EQ(report.at("experts")[0].at("conductance_quantisation").at("populations")[0].at("substeps"), 2);
 }
 
+// The profile of the suite's run as a file, with one change.
+fs::path profile_file(const fs::path& run, const fs::path& file, const std::string& section, const std::string& field,
+                      const json& value) {
+  json profile = json::parse(read_text(run / "hardware" / "hardware_report.json")).at("profile");
+  profile.at(section).at(field) = value;
+  std::ofstream(file) << profile.dump(2);
+  return file;
+}
+
+TEST_F(HwCommand, AProfileFileOfTheSameNameButOtherLimitsAnswersAgain) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path folder = suite_ / "same-name";
+  fs::remove_all(folder);
+  fs::copy(out(), folder, fs::copy_options::recursive);
+  const fs::path fixed = folder / "counts" / "hw-fixed_current-0001.nsc";
+  const fs::path reference = folder / "counts" / "hw-float_conductance-0001.nsc";
+  const auto fixed_written = fs::last_write_time(fixed), reference_written = fs::last_write_time(reference);
+  // Still named loihi1, but a core has one output axon fewer.
+  std::vector<std::string> arguments = compare_arguments(folder, "2");
+  const fs::path profile = profile_file(out(), suite_ / "loihi1-narrower.json", "core", "output_axons", 4095);
+  arguments.insert(arguments.end(), {"--profile", profile.string()});
+  const Finished f = run_program(arguments, suite_ / "logs-same-name");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_NE(fs::last_write_time(fixed), fixed_written) << "answers kept for another profile were reused";
+  EXPECT_EQ(fs::last_write_time(reference), reference_written) << "the float reference does not depend on the chip";
+}
+
 TEST_F(HwCommand, CompileWritesTheHardwareReportOfEveryTrainedExpert) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
   const fs::path report_folder = suite_ / "compiled";
