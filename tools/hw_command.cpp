@@ -132,7 +132,8 @@ void run_compare(const HwOptions& options) {
 void add_hardware_options(CLI::App* command, HwOptions& options) {
   command->add_option("--profile", options.profile, "Resource profile: a built-in name (loihi1, loihi2) or a profile file")
       ->capture_default_str();
-  command->add_option("--weight-bits", options.weight_bits, "Bits per synaptic weight")->check(CLI::Range(1, 9))
+  // Loihi's weight mantissas are 8 bits: fewer drop low bits, more cannot be stored.
+  command->add_option("--weight-bits", options.weight_bits, "Bits per synaptic weight")->check(CLI::Range(1, 8))
       ->capture_default_str();
   const std::map<std::string, hw::ThresholdPolicy> thresholds{{"cluster", hw::ThresholdPolicy::Cluster},
                                                               {"split-cores", hw::ThresholdPolicy::SplitCores}};

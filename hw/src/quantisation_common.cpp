@@ -73,9 +73,10 @@ std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int e
 }
 
 void require_weight_bits(const ResourceProfile& profile, const QuantiserOptions& o) {
-  if (o.weight_bits < 1 || o.weight_bits > profile.synapses.max_weight_bits)
-    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", profile.synapses.max_weight_bits, profile.name,
-                   o.weight_bits);
+  // Mantissas have at most 8 bits, whatever a profile made in code allows.
+  const auto most = std::min<std::int64_t>(profile.synapses.max_weight_bits, fixed::kWeightMantissaBits);
+  if (o.weight_bits < 1 || o.weight_bits > most)
+    fail_parameter("weight_bits must be in 1 .. {} (profile '{}'), got {}", most, profile.name, o.weight_bits);
 }
 
 QuantisedDense quantise_dense(std::string name, const Eigen::MatrixXf& weights, double units_per_value,

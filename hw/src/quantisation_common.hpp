@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -21,7 +22,7 @@ std::int32_t round_nearest(double x);
 // to 0 .. 4095; `relative_error` is that of the stored loss against d.
 std::int32_t quantise_decay(double d, double& relative_error);
 
-inline constexpr std::int32_t kMantissaMagnitude = 255;
+inline constexpr std::int32_t kMantissaMagnitude = (std::int32_t{1} << fixed::kWeightMantissaBits) - 1;
 inline constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights
 
 struct QuantisedGroup {

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "neuroshard/hw/fixed_arithmetic.hpp"
+
 namespace neuroshard::hw {
 
 namespace {
@@ -117,7 +119,8 @@ ResourceProfile parse_profile(const json& document, std::string_view origin) {
   p.synapses.block_max_synapses = syn.integer("block_max_synapses", 1, kHuge);
   p.synapses.block_header_bits = syn.integer("block_header_bits", 0, 4096);
   p.synapses.word_bits = syn.integer("word_bits", 1, 4096);
-  p.synapses.max_weight_bits = syn.integer("max_weight_bits", 1, 16);
+  // Wider weights than the chip's mantissas would be billed in synapse memory but never stored.
+  p.synapses.max_weight_bits = syn.integer("max_weight_bits", 1, fixed::kWeightMantissaBits);
   p.synapses.delay_bits = syn.integer("delay_bits", 0, 16);
   p.synapses.sparse_index_bits = syn.integer("sparse_index_bits", 1, 32);
   p.synapses.learning_tag_bits = syn.integer("learning_tag_bits", 0, 32);

@@ -91,6 +91,10 @@ TEST(ResourceProfile, ErrorsNameTheField) {
   expect_error(d, "field 'chip.cores_per_chip' = 128 must equal cores_per_tile x tiles_x x tiles_y");
 
   d = loihi1_document();
+  d["synapse_encoding"]["max_weight_bits"] = 9;  // the quantiser's mantissas are 8 bits
+  expect_error(d, "field 'synapse_encoding.max_weight_bits' must be an integer in 1 .. 8, got 9");
+
+  d = loihi1_document();
   d["sources"] = {"a", 2};
   expect_error(d, "field 'sources[1]' must be a string");
 

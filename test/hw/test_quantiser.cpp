@@ -89,6 +89,21 @@ TEST(Quantiser, WeightRoundingModesAndBits) {
   EXPECT_THROW(quantise(c, unlimited_thresholds(), {.weight_bits = 9}), ParameterError);
 }
 
+TEST(Quantiser, WeightsWiderThanTheEightBitMantissasAreRefused) {
+  // A profile made in code that allows 12 bits still gets 8-bit mantissas: 9 bits would be billed,
+  // not stored.
+  ResourceProfile wide = unlimited_thresholds();
+  wide.synapses.max_weight_bits = 12;
+  try {
+    quantise(small_current(), wide, {.weight_bits = 9});
+    FAIL() << "expected an error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("weight_bits must be in 1 .. 8 (profile 'loihi1'), got 9"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(quantise(small_current(), wide, {.weight_bits = 8}).input.mantissas(0, 0), 137);
+}
+
 TEST(Quantiser, MixedSignLosesOneBitAndExponentMinusSevenIsNeverNeeded) {
   auto c = small_current();
   c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "neuroshard/ensemble/result_file.hpp"
@@ -198,6 +199,22 @@ TEST_F(HwCommand, AProfileFileOfTheSameNameButOtherLimitsAnswersAgain) {
   ASSERT_EQ(f.exit_code, 0) << f.err;
   EXPECT_NE(fs::last_write_time(fixed), fixed_written) << "answers kept for another profile were reused";
   EXPECT_EQ(fs::last_write_time(reference), reference_written) << "the float reference does not depend on the chip";
+}
+
+TEST_F(HwCommand, OutOfRangeCommandLineValuesAreNamed) {
+  // Weights wider than Loihi's 8-bit mantissas cannot be stored.
+  for (const auto& [option, value, expected] :
+       {std::tuple<std::string, std::string, std::string>{"--weight-bits", "9", "not in range 1 to 8"}}) {
+    const Finished f = run_program({"hw", "compare", "--config", config().string(), "--out",
+                                    (suite_ / "never-range").string(), "--no-progress", option, value},
+                                   suite_ / "logs-range");
+    EXPECT_EQ(f.exit_code, 2) << f.err;
+    ASSERT_FALSE(f.message_lines().empty()) << f.err;
+    EXPECT_NE(f.message_lines()[0].find(option), std::string::npos) << f.err;
+    EXPECT_NE(f.message_lines()[0].find(value), std::string::npos) << f.err;
+    EXPECT_NE(f.message_lines()[0].find(expected), std::string::npos) << f.err;
+  }
+  EXPECT_FALSE(fs::exists(suite_ / "never-range" / "results_fixed.json"));
 }
 
 TEST_F(HwCommand, CompileWritesTheHardwareReportOfEveryTrainedExpert) {

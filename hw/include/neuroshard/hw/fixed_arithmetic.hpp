@@ -18,6 +18,7 @@ inline constexpr int kBiasMantissaBits = 13;                          // signed
 inline constexpr std::int32_t kBiasMantissaMax = (std::int32_t{1} << (kBiasMantissaBits - 1)) - 1;
 inline constexpr int kBiasExponentMax = 7;
 inline constexpr int kWeightExponentMin = -7, kWeightExponentMax = 7;
+inline constexpr int kWeightMantissaBits = 8;                         // magnitude; fewer bits drop low ones
 
 // x * (4096 - d) / 4096, truncated toward zero: sign(p) * (|p| >> 12). A negative value decays
 // toward zero exactly like a positive one (arithmetic >> alone would floor it away from zero).
