@@ -31,6 +31,10 @@ QuantisedGroup quantise_group(std::string name, std::span<const double> units, d
   }
   const bool mixed = positive && negative;
   r.sign_mode = mixed ? "mixed" : negative ? "inhibitory" : "excitatory";
+  // The sign takes one of the bits: with one bit, no magnitude is left and every weight would be 0.
+  if (mixed && weight_bits < 2)
+    fail_parameter("weight group '{}' has weights of both signs and needs weight_bits >= 2 (one is the sign), got {}",
+                   r.name, weight_bits);
   const int dropped = 8 - weight_bits + (mixed ? 1 : 0);
   const std::int32_t step = std::int32_t{1} << std::max(0, dropped);
   const std::int32_t max_mantissa = (kMantissaMagnitude / step) * step;

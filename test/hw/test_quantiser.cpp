@@ -104,6 +104,25 @@ TEST(Quantiser, WeightsWiderThanTheEightBitMantissasAreRefused) {
   EXPECT_EQ(quantise(small_current(), wide, {.weight_bits = 8}).input.mantissas(0, 0), 137);
 }
 
+TEST(Quantiser, MixedSignsNeedTwoWeightBits) {
+  auto c = small_current();
+  c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
+  // One bit is the sign's: no magnitude would be left, every weight would become 0.
+  try {
+    quantise(c, unlimited_thresholds(), {.weight_bits = 1});
+    FAIL() << "expected an error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("weight group 'input -> excitatory' has weights of both signs and needs "
+                                         "weight_bits >= 2"), std::string::npos) << e.what();
+  }
+  // Two bits: a sign and one magnitude bit, steps of 128; 136.53 -> 128, -68.27 -> -128.
+  const FixedExpert two = quantise(c, unlimited_thresholds(), {.weight_bits = 2});
+  EXPECT_EQ(two.input.mantissas(0, 0), 128);
+  EXPECT_EQ(two.input.mantissas(0, 1), -128);
+  // Groups of one sign keep their one magnitude bit.
+  EXPECT_EQ(quantise(small_current(), unlimited_thresholds(), {.weight_bits = 1}).input.mantissas(0, 0), 128);
+}
+
 TEST(Quantiser, MixedSignLosesOneBitAndExponentMinusSevenIsNeverNeeded) {
   auto c = small_current();
   c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
