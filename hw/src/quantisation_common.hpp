@@ -23,7 +23,9 @@ std::int32_t round_nearest(double x);
 std::int32_t quantise_decay(double d, double& relative_error);
 
 inline constexpr std::int32_t kMantissaMagnitude = (std::int32_t{1} << fixed::kWeightMantissaBits) - 1;
-inline constexpr int kLowestUsefulExponent = -6;  // -7 halves every mantissa with truncation: -6 holds the same weights
+// -7 halves every mantissa, truncating. With a mantissa step of 1 (8 bits, one sign) -6 holds every
+// weight -7 can; with a coarser step -7 would hold finer ones, but the quantiser does not use it.
+inline constexpr int kLowestUsefulExponent = -6;
 
 struct QuantisedGroup {
   std::vector<std::int32_t> mantissas;

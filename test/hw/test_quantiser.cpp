@@ -123,7 +123,7 @@ TEST(Quantiser, MixedSignsNeedTwoWeightBits) {
   EXPECT_EQ(quantise(small_current(), unlimited_thresholds(), {.weight_bits = 1}).input.mantissas(0, 0), 128);
 }
 
-TEST(Quantiser, MixedSignLosesOneBitAndExponentMinusSevenIsNeverNeeded) {
+TEST(Quantiser, MixedSignLosesOneBitAndTheExponentStopsAtMinusSix) {
   auto c = small_current();
   c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
   const FixedExpert f = quantise(c, unlimited_thresholds());
