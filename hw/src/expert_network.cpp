@@ -18,8 +18,10 @@ void ExpertNetwork::validate() const {
                    excitatory_size());
   for (Eigen::Index i = 0; i < input_weights.rows(); ++i)
     for (Eigen::Index j = 0; j < input_weights.cols(); ++j) {
-      if (!(input_weights(i, j) >= 0.f))
-        fail_parameter("expert '{}': input_weights({}, {}) = {}, expected >= 0", name, i, j, input_weights(i, j));
+      // Written so that NaN fails too.
+      if (!(input_weights(i, j) >= 0.f && input_weights(i, j) <= 1.f))
+        fail_parameter("expert '{}': input_weights({}, {}) = {}, expected a value in [0, 1]", name, i, j,
+                       input_weights(i, j));
       if (!(input_delays_ms(i, j) >= 0.f))
         fail_parameter("expert '{}': input_delays_ms({}, {}) = {}, expected >= 0", name, i, j, input_delays_ms(i, j));
     }

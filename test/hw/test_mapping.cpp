@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "neuroshard/hw/current_mapping.hpp"
 
@@ -129,4 +132,18 @@ TEST(CurrentMapping, ValidatesTheDescription) {
   e = small_expert();
   e.input_delays_ms.resize(2, 2);
   EXPECT_THROW(map_to_current(e, builtin_profile("loihi1")), ParameterError);
+  // Weights are in [0, 1]: infinity, NaN and values above 1 are named with their index.
+  using limits = std::numeric_limits<float>;
+  for (const auto& [weight, text] :
+       {std::pair{limits::infinity(), "inf"}, std::pair{limits::quiet_NaN(), "nan"}, std::pair{1.5f, "1.5"}}) {
+    e = small_expert();
+    e.input_weights(1, 0) = weight;
+    try {
+      map_to_current(e, builtin_profile("loihi1"));
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const ParameterError& error) {
+      EXPECT_NE(std::string(error.what()).find(std::string("input_weights(1, 0) = ") + text +
+                                               ", expected a value in [0, 1]"), std::string::npos) << error.what();
+    }
+  }
 }
