@@ -91,8 +91,13 @@ CurrentExpert map_to_current(const ExpertNetwork& e, const ResourceProfile& prof
     case TimerPolicy::Refractory: {
       const std::int32_t stretched = std::min<std::int64_t>(profile.neurons.max_refractory_steps,
                                                             std::max(pe.refractory_steps, timer_steps));
-      r.timer = fmt::format("approximated: refractory hold stretched from {} to {} steps ({:.4g} ms; the timer asks for a "
-                            "{:.4g} ms minimum interval)", pe.refractory_steps, stretched, stretched * dt, timer_steps * dt);
+      // The profile's limit may hold v for less than even the reference's own refractory period.
+      const char* change = stretched > pe.refractory_steps   ? "stretched"
+                           : stretched < pe.refractory_steps ? "shortened, to the profile's limit,"
+                                                             : "kept";
+      r.timer = fmt::format("approximated: refractory hold {} from {} to {} steps ({:.4g} ms; the timer asks for a "
+                            "{:.4g} ms minimum interval)", change, pe.refractory_steps, stretched, stretched * dt,
+                            timer_steps * dt);
       pe.refractory_steps = stretched;
       break;
     }

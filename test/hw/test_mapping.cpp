@@ -147,3 +147,15 @@ TEST(CurrentMapping, ValidatesTheDescription) {
     }
   }
 }
+
+TEST(CurrentMapping, AShortRefractoryLimitShortensTheHoldAndSaysSo) {
+  ResourceProfile short_hold = builtin_profile("loihi1");
+  short_hold.neurons.max_refractory_steps = 5;
+  // The reference holds for 24 steps and its timer asks for 250: the profile allows only 5.
+  const CurrentExpert c = map_to_current(small_expert(), short_hold);
+  EXPECT_EQ(c.excitatory.refractory_steps, 5);
+  EXPECT_NE(c.report.timer.find("refractory hold shortened, to the profile's limit, from 24 to 5 steps"),
+            std::string::npos) << c.report.timer;
+  EXPECT_NE(map_to_current(small_expert(), builtin_profile("loihi1")).report.timer.find("stretched from 24 to 63"),
+            std::string::npos);
+}
