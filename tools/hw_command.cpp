@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -174,6 +175,7 @@ void add_hw_command(CLI::App& app, bool& verbose) {
   compare->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   compare->add_option("--energy-queries", options->energy_queries,
                       "Queries run once more with every operation counted, for energy and time (0: none)")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()))  // checked as int: "-5" would wrap as a size_t
       ->capture_default_str();
   compare->add_flag("--with-current", options->with_current,
                     "Also the float current-based model: the mapping's effect apart from quantisation's");

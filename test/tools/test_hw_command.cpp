@@ -202,9 +202,11 @@ TEST_F(HwCommand, AProfileFileOfTheSameNameButOtherLimitsAnswersAgain) {
 }
 
 TEST_F(HwCommand, OutOfRangeCommandLineValuesAreNamed) {
-  // Weights wider than Loihi's 8-bit mantissas cannot be stored.
+  // A negative count would wrap to a huge unsigned one; weights wider than Loihi's 8-bit mantissas
+  // cannot be stored.
   for (const auto& [option, value, expected] :
-       {std::tuple<std::string, std::string, std::string>{"--weight-bits", "9", "not in range 1 to 8"}}) {
+       {std::tuple<std::string, std::string, std::string>{"--energy-queries", "-5", "not in range 0 to"},
+        {"--weight-bits", "9", "not in range 1 to 8"}}) {
     const Finished f = run_program({"hw", "compare", "--config", config().string(), "--out",
                                     (suite_ / "never-range").string(), "--no-progress", option, value},
                                    suite_ / "logs-range");
