@@ -93,6 +93,11 @@ void run_compare(const HwOptions& options) {
                         config.file.empty() ? "the built-in configuration" : config.file.string());
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
+  // What an earlier run wrote would pass for this run's results if this one fails or is interrupted.
+  for (const fs::path& stale : {out / "results_fixed.json", out / "hardware_comparison.json",
+                                out / "hardware_comparison.txt", out / "hardware" / "hardware_report.json",
+                                out / "hardware" / "hardware_report.txt"})
+    fs::remove(stale);
   InterruptibleRun interruptible(!options.no_progress, out);
   ensemble::VprPipeline pipeline(config, out, interruptible.progress(), options.experts);
   ComparisonOptions comparison_options;
@@ -122,9 +127,10 @@ void run_compare(const HwOptions& options) {
     comparison = compare_backends(pipeline, profile, compile_options(options), comparison_options);
   });
   write_hardware_report(comparison->report, out / "hardware");
-  ensemble::write_file_atomically(out / "results_fixed.json", ensemble::results_file_text(comparison->results()));
   ensemble::write_file_atomically(out / "hardware_comparison.json", comparison->to_json().dump(2) + "\n");
   ensemble::write_file_atomically(out / "hardware_comparison.txt", comparison->to_table());
+  // Last: its presence says the run is complete.
+  ensemble::write_file_atomically(out / "results_fixed.json", ensemble::results_file_text(comparison->results()));
   std::cout << comparison->to_table();
   std::cout << fmt::format("theta_h = {} (chosen on the calibration block, float); results in {}\n",
                            comparison->theta_h, (out / "results_fixed.json").string());

@@ -201,6 +201,24 @@ TEST_F(HwCommand, AProfileFileOfTheSameNameButOtherLimitsAnswersAgain) {
   EXPECT_EQ(fs::last_write_time(reference), reference_written) << "the float reference does not depend on the chip";
 }
 
+TEST_F(HwCommand, AFailedCompareLeavesNoEarlierResults) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path folder = suite_ / "failed";
+  fs::remove_all(folder);
+  fs::copy(out(), folder, fs::copy_options::recursive);
+  ASSERT_TRUE(fs::exists(folder / "results_fixed.json"));
+  // The excitatory cores receive two synapse groups: compiling for this profile fails.
+  std::vector<std::string> arguments = compare_arguments(folder, "2");
+  const fs::path profile = profile_file(out(), suite_ / "loihi1-one-group.json", "core", "synapse_configurations", 1);
+  arguments.insert(arguments.end(), {"--profile", profile.string()});
+  const Finished f = run_program(arguments, suite_ / "logs-failed");
+  EXPECT_EQ(f.exit_code, 1) << f.err;
+  ASSERT_EQ(f.message_lines().size(), 1u) << f.err;
+  EXPECT_NE(f.message_lines()[0].find("synapse configurations"), std::string::npos) << f.err;
+  for (const char* file : {"results_fixed.json", "hardware_comparison.json", "hardware_comparison.txt"})
+    EXPECT_FALSE(fs::exists(folder / file)) << file << " of the earlier run is left";
+}
+
 TEST_F(HwCommand, OutOfRangeCommandLineValuesAreNamed) {
   // A negative count would wrap to a huge unsigned one; weights wider than Loihi's 8-bit mantissas
   // cannot be stored.
