@@ -14,6 +14,7 @@
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
+#include "neuroshard/ensemble/report.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
 #include "neuroshard/hw/compile.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -94,9 +95,9 @@ void run_compare(const HwOptions& options) {
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
   // What an earlier run wrote would pass for this run's results if this one fails or is interrupted.
-  for (const fs::path& stale : {out / "results_fixed.json", out / "hardware_comparison.json",
-                                out / "hardware_comparison.txt", out / "hardware" / "hardware_report.json",
-                                out / "hardware" / "hardware_report.txt"})
+  ensemble::remove_report(out, "_fixed");
+  for (const fs::path& stale : {out / "hardware_comparison.json", out / "hardware_comparison.txt",
+                                out / "hardware" / "hardware_report.json", out / "hardware" / "hardware_report.txt"})
     fs::remove(stale);
   InterruptibleRun interruptible(!options.no_progress, out);
   ensemble::VprPipeline pipeline(config, out, interruptible.progress(), options.experts);
@@ -129,8 +130,8 @@ void run_compare(const HwOptions& options) {
   write_hardware_report(comparison->report, out / "hardware");
   ensemble::write_file_atomically(out / "hardware_comparison.json", comparison->to_json().dump(2) + "\n");
   ensemble::write_file_atomically(out / "hardware_comparison.txt", comparison->to_table());
-  // Last: its presence says the run is complete.
-  ensemble::write_file_atomically(out / "results_fixed.json", ensemble::results_file_text(comparison->results()));
+  // Last, as results.json is: results_fixed.json, written after its table and curves, says the run is complete.
+  ensemble::write_report(out, comparison->results(), "_fixed");
   std::cout << comparison->to_table();
   std::cout << fmt::format("theta_h = {} (chosen on the calibration block, float); results in {}\n",
                            comparison->theta_h, (out / "results_fixed.json").string());

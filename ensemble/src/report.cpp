@@ -452,23 +452,34 @@ std::string predictions_csv(std::span<const MethodResult> results) {
   return csv;
 }
 
-void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results) {
+namespace {
+std::filesystem::path report_file(const std::filesystem::path& folder, std::string_view stem, std::string_view suffix,
+                                  std::string_view extension) {
+  return folder / fmt::format("{}{}.{}", stem, suffix, extension);
+}
+}  // namespace
+
+void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results, std::string_view suffix) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw Error(fmt::format("cannot create result folder '{}': {}", folder.string(), error.message()));
-  write_file_atomically(folder / "results.csv", results_csv(results));
-  write_file_atomically(folder / "pr_curve.png", pr_curve_png(results));
-  write_file_atomically(folder / "pr_curve.svg", pr_curve_svg(results));
-  write_file_atomically(folder / "recall_at_n.png", recall_at_n_png(results));
-  write_file_atomically(folder / "recall_at_n.svg", recall_at_n_svg(results));
-  write_file_atomically(folder / "results.json", results_file_text(results));
+  write_file_atomically(report_file(folder, "results", suffix, "csv"), results_csv(results));
+  write_file_atomically(report_file(folder, "pr_curve", suffix, "png"), pr_curve_png(results));
+  write_file_atomically(report_file(folder, "pr_curve", suffix, "svg"), pr_curve_svg(results));
+  write_file_atomically(report_file(folder, "recall_at_n", suffix, "png"), recall_at_n_png(results));
+  write_file_atomically(report_file(folder, "recall_at_n", suffix, "svg"), recall_at_n_svg(results));
+  write_file_atomically(report_file(folder, "results", suffix, "json"), results_file_text(results));
 }
 
-void remove_report(const std::filesystem::path& folder) {
-  for (const char* name : {"results.json", "results.csv", "pr_curve.png", "pr_curve.svg", "recall_at_n.png", "recall_at_n.svg"}) {
+void remove_report(const std::filesystem::path& folder, std::string_view suffix) {
+  const std::pair<const char*, const char*> files[] = {{"results", "json"},  {"results", "csv"},
+                                                       {"pr_curve", "png"}, {"pr_curve", "svg"},
+                                                       {"recall_at_n", "png"}, {"recall_at_n", "svg"}};
+  for (const auto& [stem, extension] : files) {
+    const std::filesystem::path file = report_file(folder, stem, suffix, extension);
     std::error_code error;
-    std::filesystem::remove(folder / name, error);
-    if (error) throw Error(fmt::format("cannot remove '{}': {}", (folder / name).string(), error.message()));
+    std::filesystem::remove(file, error);
+    if (error) throw Error(fmt::format("cannot remove '{}': {}", file.string(), error.message()));
   }
 }
 

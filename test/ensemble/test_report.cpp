@@ -116,6 +116,20 @@ TEST_F(Report, WritesEveryFileAndNoTemporaryOnes) {
   EXPECT_EQ(files, 6u);
 }
 
+TEST_F(Report, ASuffixedReportSitsBesideThePlainOneAndIsRemovedAlone) {
+  write_report(folder_, example_results());
+  write_report(folder_, example_results(), "_fixed");
+  for (const char* name : {"results_fixed.json", "results_fixed.csv", "pr_curve_fixed.png", "pr_curve_fixed.svg",
+                           "recall_at_n_fixed.png", "recall_at_n_fixed.svg"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(folder_ / name)) << name;
+  EXPECT_EQ(read_text(folder_ / "results_fixed.json"), read_text(folder_ / "results.json"));
+  remove_report(folder_, "_fixed");
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(folder_)) ++files;
+  EXPECT_EQ(files, 6u);  // the plain report, untouched
+  EXPECT_TRUE(std::filesystem::is_regular_file(folder_ / "results.json"));
+}
+
 TEST_F(Report, ResultsJsonRoundTrip) {
   const std::vector<MethodResult> results = example_results();
   write_report(folder_, results);

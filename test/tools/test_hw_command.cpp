@@ -52,6 +52,11 @@ TEST_F(HwCommand, CompareWritesTheFloatAndFixedResultsSideBySide) {
   ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
   // results_fixed.json is a results file like results.json: versioned, checksummed, one entry per model.
   const auto results = ensemble::check_results_file(out() / "results_fixed.json");
+  // ... with the same numbers as a CSV row and the curves as pictures, beside those of vpr.
+  for (const char* file : {"results_fixed.csv", "pr_curve_fixed.png", "pr_curve_fixed.svg", "recall_at_n_fixed.png",
+                           "recall_at_n_fixed.svg"})
+    EXPECT_GT(fs::file_size(out() / file), 0u) << file;
+  EXPECT_NE(read_text(out() / "results_fixed.csv").find("ensemble-snn-fixed-current"), std::string::npos);
   std::vector<std::string> methods;
   for (const auto& entry : results.at("results")) methods.push_back(entry.at("method"));
   EXPECT_EQ(methods, (std::vector<std::string>{"ensemble-snn-float-conductance", "ensemble-snn-float-current",

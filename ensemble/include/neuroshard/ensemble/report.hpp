@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "neuroshard/ensemble/metrics.hpp"
@@ -71,10 +72,13 @@ std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results)
 
 // Writes results.csv, pr_curve.png, pr_curve.svg, recall_at_n.png, recall_at_n.svg and, last,
 // results.json (with its checksum, see result_file.hpp) into `folder` (created when missing): a
-// results.json is only ever beside the complete set.
-void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results);
+// results.json is only ever beside the complete set. Each name takes `suffix` before its
+// extension (results_fixed.json, pr_curve_fixed.png, ... for "_fixed"), so that the reports of
+// other answers to the same queries sit beside the float ensemble's.
+void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results,
+                  std::string_view suffix = "");
 
-// Removes the files write_report writes, results.json first.
-void remove_report(const std::filesystem::path& folder);
+// Removes the files write_report writes with that suffix, the results file first.
+void remove_report(const std::filesystem::path& folder, std::string_view suffix = "");
 
 }  // namespace neuroshard::ensemble
