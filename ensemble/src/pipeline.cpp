@@ -95,15 +95,14 @@ json read_json(const fs::path& file, const std::string& needed_by) {
 // chosen_on a text, curve a list, and the fusion rule the configuration asks for.
 json read_calibration(const fs::path& file, const std::string& needed_by, std::string_view fusion) {
   json calibration = read_json(file, needed_by);
+  if (!calibration.is_object()) throw DataError(fmt::format("{}: expected a JSON object", file.string()));
   const auto refuse = [&](const char* field, const std::string& expected) {
     throw DataError(fmt::format("{}: field '{}' is {}, expected {}", file.string(), field,
-                                calibration.is_object() && calibration.contains(field) ? calibration[field].dump()
-                                                                                       : std::string("missing"),
+                                calibration.contains(field) ? calibration[field].dump() : std::string("missing"),
                                 expected));
   };
-  if (!calibration.is_object()) throw DataError(fmt::format("{}: expected a JSON object", file.string()));
-  const json* theta_h = calibration.contains("theta_h") ? &calibration["theta_h"] : nullptr;
-  if (!theta_h || !theta_h->is_number_unsigned() || theta_h->get<std::uint64_t>() > UINT32_MAX)
+  if (!calibration.contains("theta_h") || !calibration["theta_h"].is_number_unsigned() ||
+      calibration["theta_h"].get<std::uint64_t>() > UINT32_MAX)
     refuse("theta_h", "a spike count in 0 .. 2^32 - 1");
   if (!calibration.contains("chosen_on") || !calibration["chosen_on"].is_string()) refuse("chosen_on", "a text");
   if (!calibration.contains("curve") || !calibration["curve"].is_array()) refuse("curve", "a list");
