@@ -37,13 +37,16 @@ Columns columns_from_bytes(const std::string& bytes, Eigen::Index queries) {
   return c;
 }
 
-// The first `count` columns of a block (from place `first_place`) followed by those of `after`.
-Columns leading(const Eigen::MatrixXd& block, std::size_t first_place, const Columns& after, std::size_t count) {
+// The last `count` columns of those of `before` followed by a block (from place `first_place`).
+Columns trailing(const Columns& before, const Eigen::MatrixXd& block, std::size_t first_place, std::size_t count) {
   const auto from_block = std::min<Eigen::Index>(block.cols(), static_cast<Eigen::Index>(count));
-  const auto from_after = std::min<Eigen::Index>(after.values.cols(), static_cast<Eigen::Index>(count) - from_block);
-  Columns c{from_block > 0 ? first_place : after.first_place, Eigen::MatrixXd(block.rows(), from_block + from_after)};
-  c.values.leftCols(from_block) = block.leftCols(from_block);
-  c.values.rightCols(from_after) = after.values.leftCols(from_after);
+  const auto from_before = std::min<Eigen::Index>(before.values.cols(), static_cast<Eigen::Index>(count) - from_block);
+  const std::size_t first = from_before > 0
+                                ? before.first_place + static_cast<std::size_t>(before.values.cols() - from_before)
+                                : first_place + static_cast<std::size_t>(block.cols() - from_block);
+  Columns c{first, Eigen::MatrixXd(block.rows(), from_before + from_block)};
+  c.values.leftCols(from_before) = before.values.rightCols(from_before);
+  c.values.rightCols(from_block) = block.rightCols(from_block);
   return c;
 }
 
@@ -70,38 +73,50 @@ std::vector<bool> gather_silent(const Communicator& comm, const std::vector<bool
 }
 
 std::vector<ScoreBlock> sequence_blocks(const Communicator& comm, const ScoreBlock& block, std::span<const int> lengths) {
+  for (int length : lengths)  // refused on every rank alike, before any exchange
+    if (length < 1) fail_parameter("sequence matching: sequence length L = {}, expected >= 1", length);
   const int longest = lengths.empty() ? 1 : *std::max_element(lengths.begin(), lengths.end());
   const auto own = static_cast<std::size_t>(block.columns.cols());
-  const double local_top =
-      own == 0 ? -std::numeric_limits<double>::infinity() : block.columns.maxCoeff();
-  const double top = comm.max(local_top);
-  // The windows of this block reach the next longest - 1 places, held by the next ranks: each
-  // rank passes the first of its columns down to the previous rank, followed by those it got
-  // from above, until every rank has what it needs (one exchange, unless some ranks hold fewer
+  const double infinity = std::numeric_limits<double>::infinity();
+  const double top = comm.max(own == 0 ? -infinity : block.columns.maxCoeff());
+  const double bottom = -comm.max(own == 0 ? -infinity : -block.columns.minCoeff());
+  // The windows of this block reach back the previous longest - 1 places, held by the previous
+  // ranks: each rank passes the last of its columns up to the next rank, preceded by those it got
+  // from below, until every rank has what it needs (one exchange, unless some ranks hold fewer
   // places than that).
   const std::size_t wanted = static_cast<std::size_t>(std::max(longest, 1) - 1);
-  const std::size_t reach = own == 0 ? 0 : std::min(own + wanted, block.places - block.first_place);
+  const std::size_t needed = own == 0 ? 0 : std::min(wanted, block.first_place);
   const Eigen::Index queries = block.columns.rows();
-  Columns ahead{0, Eigen::MatrixXd(queries, 0)};
+  Columns behind{block.first_place, Eigen::MatrixXd(queries, 0)};
   for (int round = 0; round < comm.size(); ++round) {
-    ahead = columns_from_bytes(comm.shift_down(to_bytes(leading(block.columns, block.first_place, ahead, wanted))), queries);
-    const bool short_of_reach = own + static_cast<std::size_t>(ahead.values.cols()) < reach;
+    behind = columns_from_bytes(comm.shift_up(to_bytes(trailing(behind, block.columns, block.first_place, wanted))),
+                                queries);
+    const bool short_of_reach = static_cast<std::size_t>(behind.values.cols()) < needed;
     if (comm.max(short_of_reach ? 1.0 : 0.0) == 0.0) break;
   }
-  if (reach > own && ahead.first_place != block.first_place + own)
-    fail_parameter("sequence matching: the places after {} come from place {}", block.first_place + own, ahead.first_place);
-  if (own + static_cast<std::size_t>(ahead.values.cols()) < reach)
-    fail_parameter("sequence matching: no rank holds place {} of {}", block.first_place + own + ahead.values.cols(),
-                   block.places);
-  Eigen::MatrixXd extended(queries, static_cast<Eigen::Index>(std::max(reach, own)));
-  extended.leftCols(static_cast<Eigen::Index>(own)) = block.columns;
-  extended.rightCols(static_cast<Eigen::Index>(std::max(reach, own) - own)) =
-      ahead.values.leftCols(static_cast<Eigen::Index>(std::max(reach, own) - own));
+  const auto held = static_cast<std::size_t>(behind.values.cols());
+  if (held < needed)
+    fail_parameter("sequence matching: no rank holds place {} of {} (the block from place {} needs the {} places "
+                   "before it)",
+                   block.first_place - held - 1, block.places, block.first_place, needed);
+  if (needed > 0 && behind.first_place + held != block.first_place)
+    fail_parameter("sequence matching: the places before {} come from places {}..{}", block.first_place,
+                   behind.first_place, behind.first_place + held - 1);
+  Eigen::MatrixXd extended(queries, static_cast<Eigen::Index>(needed + own));
+  extended.leftCols(static_cast<Eigen::Index>(needed)) = behind.values.rightCols(static_cast<Eigen::Index>(needed));
+  extended.rightCols(static_cast<Eigen::Index>(own)) = block.columns;
   std::vector<ScoreBlock> result;
-  for (int length : lengths)
-    result.push_back({own == 0 ? Eigen::MatrixXd(block.columns.rows(), 0)
-                               : sequence_scores_of_block(extended, own, block.first_place, block.places, top, length),
+  for (int length : lengths) {
+    if (own == 0) {
+      result.push_back({Eigen::MatrixXd(queries, 0), block.first_place, block.places});
+      continue;
+    }
+    // The window of L reaches back min(L - 1, first_place) places: the last of those held.
+    const std::size_t before = std::min(static_cast<std::size_t>(length - 1), block.first_place);
+    result.push_back({sequence_scores_of_block(extended.rightCols(static_cast<Eigen::Index>(before + own)), own,
+                                               block.first_place, block.places, top, bottom, length),
                       block.first_place, block.places});
+  }
   return result;
 }
 

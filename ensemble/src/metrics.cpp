@@ -153,29 +153,40 @@ Evaluation evaluate(const RankedPlaces& ranked, const GroundTruth& truth, const 
 
 Eigen::MatrixXd sequence_scores(const Eigen::MatrixXd& scores, int length) {
   if (length < 1) fail_parameter("sequence_scores: sequence length L = {}, expected >= 1", length);
-  if (scores.size() == 0) fail_parameter("sequence_scores: score matrix is empty");
-  const double top = *std::max_element(scores.data(), scores.data() + scores.size());
+  if (scores.size() == 0)
+    fail_parameter("sequence_scores: score matrix is {} x {}, expected at least one query and one place", scores.rows(),
+                   scores.cols());
+  const auto [bottom, top] = std::minmax_element(scores.data(), scores.data() + scores.size());
   const auto places = static_cast<std::size_t>(scores.cols());
-  return sequence_scores_of_block(scores, places, 0, places, top, length);
+  return sequence_scores_of_block(scores, places, 0, places, *top, *bottom, length);
 }
 
 Eigen::MatrixXd sequence_scores_of_block(const Eigen::MatrixXd& columns, std::size_t own, std::size_t first_place,
-                                         std::size_t places, double top, int length) {
+                                         std::size_t places, double top, double bottom, int length) {
   if (length < 1) fail_parameter("sequence_scores: sequence length L = {}, expected >= 1", length);
-  if (first_place + own > places)
-    fail_parameter("sequence_scores: columns {}..{} lie outside the {} places", first_place, first_place + own, places);
-  const std::size_t reach = std::min(own + static_cast<std::size_t>(length) - 1, places - first_place);
-  if (static_cast<std::size_t>(columns.cols()) < reach)
-    fail_parameter("sequence_scores: a block of {} places needs {} columns for L = {}, got {}", own, reach, length,
-                   columns.cols());
+  if (first_place > places || own > places - first_place)
+    fail_parameter("sequence_scores: places {}..{} lie outside the {} places", first_place, first_place + own, places);
+  const auto reach = static_cast<std::size_t>(length - 1);
+  const std::size_t before = std::min(reach, first_place);  // the places a window reaches before the block
+  if (static_cast<std::size_t>(columns.cols()) != before + own)
+    fail_parameter("sequence_scores: the block of {} places from place {} needs {} columns for L = {} (the {} places "
+                   "before it, then its own), got {}",
+                   own, first_place, before + own, length, before, columns.cols());
+  if (!std::isfinite(top) || !std::isfinite(bottom) || top < bottom)
+    fail_parameter("sequence_scores: maximum {} and minimum {} of the score matrix, expected finite ones with "
+                   "minimum <= maximum",
+                   top, bottom);
+  const double worst = top - bottom;  // the difference of a pair whose place does not exist
   const Eigen::Index queries = columns.rows();
   Eigen::MatrixXd result(queries, static_cast<Eigen::Index>(own));
   for (Eigen::Index p = 0; p < static_cast<Eigen::Index>(own); ++p) {
-    const auto remaining = static_cast<Eigen::Index>(places - first_place) - p;  // places from p to the end
+    // Place first_place + p is column `at`; pair k is at place `place - k`, missing when that is < 0.
+    const auto at = static_cast<Eigen::Index>(before) + p;
+    const auto place = static_cast<Eigen::Index>(first_place) + p;
     for (Eigen::Index q = 0; q < queries; ++q) {
-      const Eigen::Index pairs = std::min<Eigen::Index>({length, queries - q, remaining});
+      const Eigen::Index pairs = std::min<Eigen::Index>(length, q + 1);
       double difference = 0.0;
-      for (Eigen::Index k = 0; k < pairs; ++k) difference += top - columns(q + k, p + k);
+      for (Eigen::Index k = 0; k < pairs; ++k) difference += k <= place ? top - columns(q - k, at - k) : worst;
       result(q, p) = -difference / static_cast<double>(pairs);
     }
   }
@@ -187,9 +198,9 @@ std::vector<bool> sequence_silent(const std::vector<bool>& silent, int length) {
   const std::size_t queries = silent.size();
   std::vector<bool> result(queries, false);
   for (std::size_t q = 0; q < queries; ++q) {
-    const std::size_t end = std::min(queries, q + static_cast<std::size_t>(length));
+    const std::size_t first = q + 1 >= static_cast<std::size_t>(length) ? q + 1 - static_cast<std::size_t>(length) : 0;
     bool all_silent = true;
-    for (std::size_t k = q; k < end && all_silent; ++k) all_silent = silent[k];
+    for (std::size_t k = first; k <= q && all_silent; ++k) all_silent = silent[k];
     result[q] = all_silent;
   }
   return result;

@@ -1,15 +1,22 @@
 // Scoring in column blocks, as the ranks of a multi-process run do: rankings of blocks merged,
-// sequence matching of blocks, and the placement of experts on ranks, against the whole matrix
-// and hand-computed values.
+// sequence matching of blocks (alone and exchanged between ranks run as threads), and the
+// placement of experts on ranks, against the whole matrix and hand-computed values.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <barrier>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <random>
 #include <string>
+#include <string_view>
+#include <thread>
 #include <vector>
 
 #include "neuroshard/core/error.hpp"
@@ -141,30 +148,138 @@ TEST(RankedPlaces, ANonFiniteScoreIsNamed) {
   }
 }
 
+// The ranks of one run as threads of this process: the collective operations of a Communicator
+// between them, each a meeting of every rank at a barrier.
+class ThreadWorld {
+ public:
+  explicit ThreadWorld(int size) : size_(size), meeting_(size), slots_(static_cast<std::size_t>(size)) {}
+
+  // Runs body(rank's communicator) on one thread a rank; rethrows the failure that came first
+  // (those of the other ranks, going on without the failed one, may follow from it).
+  template <typename Body>
+  void run(Body body) {
+    std::mutex guard;
+    std::exception_ptr first_failure;
+    std::vector<std::thread> threads;
+    for (int r = 0; r < size_; ++r)
+      threads.emplace_back([&, r] {
+        try {
+          body(static_cast<const Communicator&>(Rank(*this, r)));
+        } catch (...) {
+          {
+            const std::lock_guard<std::mutex> lock(guard);
+            if (!first_failure) first_failure = std::current_exception();
+          }
+          meeting_.arrive_and_drop();  // the others go on without this rank rather than wait for it
+        }
+      });
+    for (std::thread& t : threads) t.join();
+    if (first_failure) std::rethrow_exception(first_failure);
+  }
+
+ private:
+  class Rank final : public Communicator {
+   public:
+    Rank(ThreadWorld& world, int rank) : world_(world), rank_(rank) {}
+    int rank() const override { return rank_; }
+    int size() const override { return world_.size_; }
+    std::vector<std::string> all_gather(std::string_view bytes) const override {
+      world_.slots_[static_cast<std::size_t>(rank_)] = std::string(bytes);
+      world_.meeting_.arrive_and_wait();
+      std::vector<std::string> all = world_.slots_;
+      world_.meeting_.arrive_and_wait();
+      return all;
+    }
+    std::vector<std::string> gather(std::string_view bytes) const override {
+      std::vector<std::string> all = all_gather(bytes);
+      return rank_ == 0 ? all : std::vector<std::string>{};
+    }
+    std::string reduce(std::string_view records, std::size_t record_bytes, RecordMerge merge) const override {
+      const std::vector<std::string> all = all_gather(records);
+      if (rank_ != 0) return {};
+      std::string merged = all[0];
+      for (std::size_t r = 1; r < all.size(); ++r) merge(all[r].data(), merged.data(), merged.size() / record_bytes);
+      return merged;
+    }
+    std::string shift_down(std::string_view bytes) const override {
+      const std::vector<std::string> all = all_gather(bytes);
+      return rank_ + 1 < world_.size_ ? all[static_cast<std::size_t>(rank_ + 1)] : std::string();
+    }
+    std::string shift_up(std::string_view bytes) const override {
+      const std::vector<std::string> all = all_gather(bytes);
+      return rank_ > 0 ? all[static_cast<std::size_t>(rank_ - 1)] : std::string();
+    }
+    std::string broadcast(std::string_view bytes) const override { return all_gather(bytes)[0]; }
+    double max(double value) const override {
+      double largest = value;
+      const std::string_view mine(reinterpret_cast<const char*>(&value), sizeof value);
+      for (const std::string& bytes : all_gather(mine)) {
+        double other = 0.0;
+        std::memcpy(&other, bytes.data(), sizeof other);
+        largest = std::max(largest, other);
+      }
+      return largest;
+    }
+    [[noreturn]] void abort(int) const override { std::abort(); }
+
+   private:
+    ThreadWorld& world_;
+    int rank_;
+  };
+
+  int size_;
+  std::barrier<> meeting_;
+  std::vector<std::string> slots_;
+};
+
+// Blocks of integer scores plus a tenth of others: most sums are rounded, so the order of the
+// additions shows.
+Eigen::MatrixXd rounded_scores() { return tied_scores(23, 31, 5) + 0.1 * tied_scores(23, 31, 6); }
+
+// Splits of the 31 places of rounded_scores: one block; two; ranks without places; blocks shorter
+// than the longest window (L = 12), whose window reaches over several previous blocks.
+const std::vector<std::vector<Eigen::Index>> kSplits{{31},         {15, 16},           {10, 0, 10, 10, 1},
+                                                     {3, 3, 3, 22}, {1, 1, 1, 1, 1, 26}, {0, 31, 0},
+                                                     {20, 2, 2, 7}};
+
 TEST(SequenceBlocks, BlocksGiveTheColumnsOfTheWholeMatrixBitForBit) {
-  const Eigen::MatrixXd scores = tied_scores(23, 31, 5) + 0.1 * tied_scores(23, 31, 6);
-  const std::vector<int> lengths{1, 2, 4, 12};
-  for (const std::vector<Eigen::Index>& widths :
-       std::vector<std::vector<Eigen::Index>>{{31}, {15, 16}, {10, 0, 10, 10, 1}, {3, 3, 3, 22}}) {
+  const Eigen::MatrixXd scores = rounded_scores();
+  const std::vector<int> lengths{1, 2, 4, 12, 40};
+  const double top = scores.maxCoeff(), bottom = scores.minCoeff();
+  for (const std::vector<Eigen::Index>& widths : kSplits) {
     const std::vector<ScoreBlock> blocks = split(scores, widths);
-    const double top = scores.maxCoeff();
     for (int length : lengths) {
       const Eigen::MatrixXd whole = sequence_scores(scores, length);
       for (const ScoreBlock& b : blocks) {
-        const auto own = static_cast<std::size_t>(b.columns.cols());
-        const auto reach = static_cast<Eigen::Index>(std::min<std::size_t>(own + length - 1, 31 - b.first_place));
-        const Eigen::MatrixXd extended = scores.middleCols(static_cast<Eigen::Index>(b.first_place), reach);
-        const Eigen::MatrixXd part = sequence_scores_of_block(extended, own, b.first_place, 31, top, length);
-        EXPECT_EQ(part, whole.middleCols(static_cast<Eigen::Index>(b.first_place), b.columns.cols()))
-            << "L = " << length << ", block at " << b.first_place;
+        // The min(L - 1, first_place) places before the block, then its own.
+        const auto first = static_cast<Eigen::Index>(b.first_place);
+        const Eigen::Index before = std::min<Eigen::Index>(length - 1, first);
+        const Eigen::MatrixXd extended = scores.middleCols(first - before, before + b.columns.cols());
+        const Eigen::MatrixXd part = sequence_scores_of_block(extended, static_cast<std::size_t>(b.columns.cols()),
+                                                              b.first_place, 31, top, bottom, length);
+        EXPECT_EQ(part, whole.middleCols(first, b.columns.cols())) << "L = " << length << ", block at " << first;
       }
     }
   }
 }
 
-TEST(SequenceBlocks, ABlockWithoutItsReachIsRefused) {
+TEST(SequenceBlocks, ABlockWithoutTheColumnsBeforeItIsRefused) {
   const Eigen::MatrixXd scores = tied_scores(5, 10, 7);
-  EXPECT_THROW(sequence_scores_of_block(scores.leftCols(4), 4, 0, 10, scores.maxCoeff(), 3), ParameterError);
+  const double top = scores.maxCoeff(), bottom = scores.minCoeff();
+  // Places 4 .. 6 with L = 3 need places 2 and 3 first: 5 columns, not the block's 3.
+  try {
+    sequence_scores_of_block(scores.middleCols(4, 3), 3, 4, 10, top, bottom, 3);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs 5 columns for L = 3"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(sequence_scores_of_block(scores.middleCols(2, 5), 3, 4, 10, top, bottom, 3));
+  // The first block has nothing before it.
+  EXPECT_NO_THROW(sequence_scores_of_block(scores.leftCols(4), 4, 0, 10, top, bottom, 3));
+  EXPECT_THROW(sequence_scores_of_block(scores.leftCols(6), 4, 0, 10, top, bottom, 3), ParameterError);
+  EXPECT_THROW(sequence_scores_of_block(scores.middleCols(6, 4), 3, 8, 10, top, bottom, 3), ParameterError);  // past 10
+  EXPECT_THROW(sequence_scores_of_block(scores.leftCols(4), 4, 0, 10, bottom - 1, bottom, 3), ParameterError);
+  EXPECT_THROW(sequence_scores_of_block(scores.leftCols(4), 4, 0, 10, top, bottom, 0), ParameterError);
 }
 
 TEST(SequenceBlocks, OneProcessHoldsTheWholeMatrix) {
@@ -175,6 +290,39 @@ TEST(SequenceBlocks, OneProcessHoldsTheWholeMatrix) {
   ASSERT_EQ(result.size(), 2u);
   EXPECT_EQ(result[0].columns, sequence_scores(scores, 2));
   EXPECT_EQ(result[1].columns, sequence_scores(scores, 5));
+  const std::vector<int> zero{3, 0};
+  EXPECT_THROW(sequence_blocks(serial_communicator(), {scores, 0, 14}, zero), ParameterError);
+}
+
+TEST(SequenceBlocks, RanksGetTheColumnsBeforeTheirBlocksFromThePreviousRanks) {
+  // As the ranks of a run: each holds one block, the windows reach into the previous ranks'
+  // blocks (over several ranks when they are short), and the maximum and minimum are global.
+  const Eigen::MatrixXd scores = rounded_scores();
+  const std::vector<int> lengths{1, 3, 12};
+  for (const std::vector<Eigen::Index>& widths : kSplits) {
+    const std::vector<ScoreBlock> blocks = split(scores, widths);
+    std::vector<std::vector<ScoreBlock>> results(blocks.size());
+    RankedPlaces ranking;
+    ThreadWorld world(static_cast<int>(blocks.size()));
+    world.run([&](const Communicator& comm) {
+      const auto r = static_cast<std::size_t>(comm.rank());
+      results[r] = sequence_blocks(comm, blocks[r], lengths);
+      RankedPlaces merged = gather_ranking(comm, results[r][2]);
+      if (comm.is_root()) ranking = std::move(merged);
+    });
+    for (std::size_t i = 0; i < lengths.size(); ++i) {
+      const Eigen::MatrixXd whole = sequence_scores(scores, lengths[i]);
+      for (std::size_t r = 0; r < blocks.size(); ++r) {
+        ASSERT_EQ(results[r].size(), lengths.size());
+        EXPECT_EQ(results[r][i].first_place, blocks[r].first_place);
+        EXPECT_EQ(results[r][i].places, 31u);
+        EXPECT_EQ(results[r][i].columns, whole.middleCols(static_cast<Eigen::Index>(blocks[r].first_place),
+                                                          blocks[r].columns.cols()))
+            << "L = " << lengths[i] << ", rank " << r << " of " << blocks.size();
+      }
+    }
+    expect_same_ranking(ranking, rank_places(sequence_scores(scores, 12), 0, 31));
+  }
 }
 
 TEST(ExpertPlacement, ContiguousRunsBalancedByWork) {
@@ -226,6 +374,8 @@ TEST(Communicator, OneProcessIsRankZeroOfOne) {
   EXPECT_EQ(serial.gather("abc"), std::vector<std::string>{"abc"});
   EXPECT_EQ(serial.broadcast("x"), "x");
   EXPECT_EQ(serial.max(2.5), 2.5);
+  EXPECT_EQ(serial.shift_up("x"), "");  // no rank below or above
+  EXPECT_EQ(serial.shift_down("x"), "");
   const std::vector<bool> silent{true, false};
   EXPECT_EQ(gather_silent(serial, silent), silent);
 }

@@ -126,15 +126,15 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::string shift_down(std::string_view bytes) const override {
-    arrive_all();
     const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
     const int above = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
-    int size = message_size(bytes), received = 0;
-    MPI_Sendrecv(&size, 1, MPI_INT, below, 0, &received, 1, MPI_INT, above, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    std::string text(static_cast<std::size_t>(received), '\0');
-    MPI_Sendrecv(bytes.data(), size, MPI_BYTE, below, 1, text.data(), received, MPI_BYTE, above, 1, MPI_COMM_WORLD,
-                 MPI_STATUS_IGNORE);
-    return text;
+    return send_receive(bytes, below, above);
+  }
+
+  std::string shift_up(std::string_view bytes) const override {
+    const int below = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+    const int above = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+    return send_receive(bytes, above, below);
   }
 
   std::string broadcast(std::string_view bytes) const override {
@@ -159,6 +159,18 @@ class MpiCommunicator final : public Communicator {
   }
 
  private:
+  // Sends the bytes to rank `to` and returns those of rank `from` (either MPI_PROC_NULL: nothing
+  // sent, nothing received): the exchange of the shifts.
+  std::string send_receive(std::string_view bytes, int to, int from) const {
+    arrive_all();
+    int size = message_size(bytes), received = 0;
+    MPI_Sendrecv(&size, 1, MPI_INT, to, 0, &received, 1, MPI_INT, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::string text(static_cast<std::size_t>(received), '\0');
+    MPI_Sendrecv(bytes.data(), size, MPI_BYTE, to, 1, text.data(), received, MPI_BYTE, from, 1, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+    return text;
+  }
+
   int rank_ = 0;
   int size_ = 1;
 };

@@ -31,6 +31,9 @@ class Communicator {
   // Every rank r sends its bytes to rank r - 1 and returns those of rank r + 1 (nothing on the
   // last rank): the exchange of neighbours in rank order.
   virtual std::string shift_down(std::string_view bytes) const = 0;
+  // Every rank r sends its bytes to rank r + 1 and returns those of rank r - 1 (nothing on rank
+  // 0): the same exchange the other way.
+  virtual std::string shift_up(std::string_view bytes) const = 0;
   // Rank 0's bytes on every rank (the argument of the other ranks is ignored).
   virtual std::string broadcast(std::string_view bytes) const = 0;
   // The largest of the ranks' values, on every rank.
@@ -49,6 +52,7 @@ class SerialCommunicator final : public Communicator {
   std::vector<std::string> all_gather(std::string_view bytes) const override { return {std::string(bytes)}; }
   std::string reduce(std::string_view records, std::size_t, RecordMerge) const override { return std::string(records); }
   std::string shift_down(std::string_view) const override { return {}; }
+  std::string shift_up(std::string_view) const override { return {}; }
   std::string broadcast(std::string_view bytes) const override { return std::string(bytes); }
   double max(double value) const override { return value; }
   [[noreturn]] void abort(int status) const override;

@@ -30,8 +30,9 @@ RankedPlaces gather_ranking(const Communicator& comm, const ScoreBlock& block);
 std::vector<bool> gather_silent(const Communicator& comm, const std::vector<bool>& silent);
 
 // Each rank's own columns of sequence_scores(whole matrix, L), for each L of `lengths`: the
-// maximum of the whole matrix and the columns a window reaches beyond the block come from the
-// other ranks.
+// maximum and the minimum of the whole matrix and the min(L - 1, first_place) columns a window
+// reaches before the block come from the other ranks (the previous ones, in rank order: the
+// ranks hold consecutive blocks of places). Throws ParameterError when an L < 1, on every rank.
 std::vector<ScoreBlock> sequence_blocks(const Communicator& comm, const ScoreBlock& block, std::span<const int> lengths);
 
 }  // namespace neuroshard::ensemble

@@ -70,23 +70,34 @@ Evaluation evaluate(const Eigen::MatrixXd& scores, const GroundTruth& truth, con
 // apart): evaluate(scores, ...) is evaluate(rank_places(scores, 0, places), ...).
 Evaluation evaluate(const RankedPlaces& ranked, const GroundTruth& truth, const std::vector<bool>& silent = {});
 
-// Sequence matching over L consecutive queries and places. With D = max(S) - S (max over the
-// whole matrix), D_L[q, p] is the mean of D[q + k, p + k] over k = 0 .. n - 1 with
-// n = min(L, queries - q, places - p): near the last query or place the window is shortened to
-// the pairs that exist and averaged, so edge cells are on the same scale as the others and are
-// not penalised. Returns -D_L (higher = better), so evaluate() applies unchanged. For interior
-// cells -D_L = (sum_{k<L} S[q + k, p + k]) / L - max(S). L = 1 gives S - max(S).
+// Sequence matching over the L queries seen so far. A query's sequence score compares the L
+// queries that end at it (q - L + 1 .. q, the ones a robot has already seen) with the reference
+// diagonal of the same length that ends at the place: the pairs (q - k, p - k), k = 0 .. n_q - 1,
+// where n_q = min(L, q + 1) is the number of those queries that exist (the same for every place
+// of the query, so the places of a query compete on windows of one length). With top and bottom
+// the maximum and the minimum of the whole matrix and D = top - S, the difference of a pair is
+// D[q - k, p - k] when the place p - k exists, and the worst possible difference top - bottom
+// when it does not (p < n_q - 1: only p + 1 of the n_q pairs exist); so a window that does not
+// fit is never scored above a full window with the same existing cells. The sequence score is
+//   -D_L[q, p] = -(sum over the n_q pairs of their differences) / n_q,
+// higher = better, so evaluate() applies unchanged. For a full window -D_L =
+// (sum_{k<L} S[q - k, p - k]) / L - top. L = 1 gives S - top.
+// Throws ParameterError when L < 1 or the matrix is empty.
 Eigen::MatrixXd sequence_scores(const Eigen::MatrixXd& scores, int length);
 
-// The same for one column block of a matrix scored in blocks: `columns` holds places
-// first_place .. first_place + own - 1 followed by the next min(L - 1, places - first_place - own)
-// places (the window's reach); `top` is the maximum of the whole matrix of `places` places.
-// Returns the own columns of sequence_scores of the whole matrix, bit for bit.
+// The same for one column block of a matrix scored in blocks (all of its queries), whose own
+// places are first_place .. first_place + own - 1 of `places`. A window reaches back L - 1 places
+// before the block, so `columns` holds the b = min(L - 1, first_place) places before the block,
+// first_place - b .. first_place - 1, followed by the own places: b + own columns, the own ones
+// last. `top` and `bottom` are the maximum and the minimum of the whole matrix. Returns the own
+// columns of sequence_scores of the whole matrix (queries x own), bit for bit.
+// Throws ParameterError when L < 1, the block lies outside the places, `columns` does not have
+// b + own columns, or top and bottom are not finite with bottom <= top.
 Eigen::MatrixXd sequence_scores_of_block(const Eigen::MatrixXd& columns, std::size_t own, std::size_t first_place,
-                                         std::size_t places, double top, int length);
+                                         std::size_t places, double top, double bottom, int length);
 
 // The silent flags that go with sequence_scores: query q is silent when every query of its
-// window q .. min(q + L, queries) - 1 is silent.
+// window q - n_q + 1 .. q, n_q = min(L, q + 1), is silent.
 std::vector<bool> sequence_silent(const std::vector<bool>& silent, int length);
 
 }  // namespace neuroshard::ensemble
