@@ -78,10 +78,11 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
   first_spikes_ = &partition_->monitor_first_spikes(*exc_);
   for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
   rates_.resize(config.inputs);
-  if (config.input_gain_rule != InputGain::None && config.input_gain.size() != config.inputs)
-    fail_parameter("expert: input gain '{}' holds {} values, expected one per input ({}); the pipeline computes it "
+  constexpr std::size_t kPixels = std::size_t(kPlaceSide) * kPlaceSide;
+  if (config.input_gain_rule != InputGain::None && config.input_gain.size() != kPixels)
+    fail_parameter("expert: input gain '{}' holds {} values, expected one per pixel ({}); the pipeline computes it "
                    "from the data before the experts are shown anything",
-                   to_string(config.input_gain_rule), config.input_gain.size(), config.inputs);
+                   to_string(config.input_gain_rule), config.input_gain.size(), kPixels);
   rest(config.initial_rest_ms, pass == Pass::Train);
   if (drive_) {
     settled_exc_ = exc_->state();

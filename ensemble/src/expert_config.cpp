@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/stable_hash.hpp"
+
+#include <algorithm>
 
 namespace neuroshard::ensemble {
 
@@ -19,6 +22,10 @@ std::string_view to_string(QueryMode value) { return value == QueryMode::Exact ?
 std::string_view to_string(RestIntegration value) {
   return value == RestIntegration::Stepped ? "stepped" : "closed-form";
 }
+std::string_view to_string(WeightsAtTest value) {
+  return value == WeightsAtTest::Learned ? "learned" : "standardised";
+}
+std::string_view to_string(InputCoding value) { return value == InputCoding::Intensity ? "intensity" : "on-off"; }
 std::string_view to_string(InputDelays value) { return value == InputDelays::PerSynapse ? "per-synapse" : "per-source"; }
 
 std::string ExpertConfig::describe_training() const {
@@ -39,8 +46,10 @@ std::string ExpertConfig::describe_training() const {
       static_cast<int>(i.conductances), s.tau_pre_ms, s.tau_post1_ms, s.tau_post2_ms, s.nu_pre, s.nu_post, s.w_min,
       s.w_max, static_cast<int>(s.pre_sign), w_exc_to_inh, w_inh_to_exc, initial_weight_scale, max_delay_ms,
       stimulus_ms, rest_ms, initial_rest_ms, intensity, epochs, assignment_epochs, normalisation_total) +
-         // Only a gain rule, per-source delays or closed-form rests are spelled out, so that hashes
+         // Only an input coding, a gain rule, per-source delays or closed-form rests are spelled out, so that hashes
          // of configurations without them are those written before the variants existed.
+         (input_coding == InputCoding::Intensity ? std::string()
+                                                 : fmt::format(" input_coding={}", to_string(input_coding))) +
          (input_delays == InputDelays::PerSynapse ? std::string()
                                                   : fmt::format(" input_delays={}", to_string(input_delays))) +
          (rest_integration == RestIntegration::Stepped
@@ -52,8 +61,22 @@ std::string ExpertConfig::describe_training() const {
 }
 
 std::vector<float> input_rates(const PlaceImage& image, const ExpertConfig& config) {
-  std::vector<float> rates = rates_hz(image, config.intensity);
-  for (std::size_t i = 0; i < config.input_gain.size(); ++i) rates[i] *= config.input_gain[i];
+  const std::size_t pixels = image.size();
+  if (!config.input_gain.empty() && config.input_gain.size() != pixels)
+    fail_parameter("input rates: {} input gains, expected one per pixel ({})", config.input_gain.size(), pixels);
+  const auto gain = [&](std::size_t i) { return config.input_gain.empty() ? 1.f : config.input_gain[i]; };
+  if (config.input_coding == InputCoding::Intensity) {
+    std::vector<float> rates = rates_hz(image, config.intensity);
+    for (std::size_t i = 0; i < config.input_gain.size(); ++i) rates[i] *= config.input_gain[i];
+    return rates;
+  }
+  require_positive("input intensity", config.intensity);
+  std::vector<float> rates(2 * pixels);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const double above = 2.0 * std::max(double(image[i]) - 127.5, 0.0), below = 2.0 * std::max(127.5 - double(image[i]), 0.0);
+    rates[i] = static_cast<float>(above / config.intensity) * gain(i);
+    rates[pixels + i] = static_cast<float>(below / config.intensity) * gain(i);
+  }
   return rates;
 }
 
@@ -61,6 +84,7 @@ std::string ExpertConfig::describe() const {
   std::string text = fmt::format("{} renormalise_after_training={} theta_at_test={}", describe_training(),
                                  renormalise_after_training, to_string(theta_at_test));
   if (theta_at_test == ThetaAtTest::Uniform) text += fmt::format(" theta_test_mv={}", theta_test_mv);
+  if (weights_at_test != WeightsAtTest::Learned) text += fmt::format(" weights_at_test={}", to_string(weights_at_test));
   // Only a non-default query mode is spelled out, so that exact-mode hashes (stored with recorded
   // spike counts) are those of configurations written before the mode existed.
   if (query.mode != QueryMode::Exact)

@@ -142,7 +142,10 @@ std::string variant_tag(const ProtocolConfig& c) {
   if (c.expert.stdp.pre_sign == models::PreTermSign::Depress) tags.push_back("depressing pre term");
   if (c.expert.input_gain_rule != InputGain::None)
     tags.push_back(fmt::format("{} input gain", to_string(c.expert.input_gain_rule)));
+  if (c.expert.input_coding != InputCoding::Intensity) tags.push_back(std::string(to_string(c.expert.input_coding)) + " inputs");
   if (c.expert.renormalise_after_training) tags.push_back("renormalised");
+  if (c.expert.weights_at_test != WeightsAtTest::Learned)
+    tags.push_back(std::string(to_string(c.expert.weights_at_test)) + " weights");
   if (c.expert.theta_at_test == ThetaAtTest::Mean) tags.push_back("mean theta");
   if (c.expert.theta_at_test == ThetaAtTest::Uniform)
     tags.push_back(fmt::format("uniform theta {} mV", c.expert.theta_test_mv));
@@ -295,6 +298,9 @@ fs::path VprPipeline::expert_file(const Block& b) const {
   return experts_ / fmt::format("expert-{:04d}.nsx", b.index);
 }
 fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
+  // With a theta grid the passes of every uniform theta tried by the calibrate stage are kept apart.
+  if (!config_.theta_test_grid_mv.empty())
+    return out_ / "counts" / fmt::format("{}-theta-{:g}mv-{:04d}.nsc", pass, config_.expert.theta_test_mv, b.index);
   return out_ / "counts" / fmt::format("{}-{:04d}.nsc", pass, b.index);
 }
 std::uint64_t VprPipeline::counts_hash(const Block& b, const char* pass) const {
@@ -424,6 +430,13 @@ std::vector<Responses> VprPipeline::responses(bool calibration, Pass pass, const
 
 void VprPipeline::record() {
   const auto start = Clock::now();
+  // With a theta grid the record passes depend on the theta the calibrate stage chooses: calibrate
+  // records the calibration block for every theta of the grid, evaluate the test block for the chosen one.
+  if (!config_.theta_test_grid_mv.empty()) {
+    if (comm_.is_root()) spdlog::info("record: deferred to calibrate and evaluate (the uniform theta is chosen there)");
+    record_stage_time("record", seconds_since(start));
+    return;
+  }
   responses(true, Pass::Record, "record");
   responses(false, Pass::Record, "record");
   record_stage_time("record", seconds_since(start));
@@ -433,35 +446,51 @@ void VprPipeline::calibrate() {
   if (comm_.is_root()) discard_results(out_);
   const auto start = Clock::now();
   const auto experts = load_experts(true);
-  const auto record = responses(true, Pass::Record, "record");
-  const auto queries = responses(true, Pass::Query, "calibration queries");
-  std::vector<std::vector<std::uint32_t>> activity;
-  std::vector<ExpertAnswers> answers;
-  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i].counts));
-  for (std::size_t i = 0; i < experts.size(); ++i)
-    answers.push_back(answers_of(config_.expert, experts[i], queries[i], activity[i]));
   const std::size_t n = config_.calibration.size();
   const OwnPlaces own = own_places(true);
-  // Every theta_h scored on every rank's places; the choice is made on rank 0 and sent to all.
+  // Every theta_h (and every uniform theta of a theta grid) scored on every rank's places; the
+  // choice is made on rank 0 and sent to all.
   std::optional<GroundTruth> truth;
   if (comm_.is_root()) truth = block_truth(data_->truth_file, config_.calibration, config_.tolerance);
-  std::vector<bool> silent;
+  const bool theta_grid = !config_.theta_test_grid_mv.empty();
+  const std::vector<double> thetas_test =
+      theta_grid ? std::vector<double>(config_.theta_test_grid_mv.begin(), config_.theta_test_grid_mv.end())
+                 : std::vector<double>{config_.expert.theta_test_mv};
   json curve = json::array();
-  double best = -1.0;
-  for (std::size_t t = 0; t < config_.theta_h_grid.size(); ++t) {
-    const std::uint32_t theta = config_.theta_h_grid[t];
-    const OwnScores fused = fuse_own(answers, config_.calibration.first, n, own.first, own.count, n, theta, config_.fusion);
-    if (t == 0) silent = gather_silent(comm_, fused.silent);  // the same for every theta_h
-    const RankedPlaces ranked = gather_ranking(comm_, fused.block);
-    if (!comm_.is_root()) continue;
-    const double p = ensemble::evaluate(ranked, *truth, silent).p_at_100r;
-    curve.push_back({{"theta_h", theta}, {"p_at_100r", p}});
-    if (p > best) {
-      best = p;
-      theta_h_ = theta;
+  double best = -1.0, best_theta_test = thetas_test.front();
+  for (const double theta_test : thetas_test) {
+    config_.expert.theta_test_mv = theta_test;
+    const auto record = responses(true, Pass::Record, "record");
+    const auto queries = responses(true, Pass::Query, "calibration queries");
+    std::vector<std::vector<std::uint32_t>> activity;
+    std::vector<ExpertAnswers> answers;
+    for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i].counts));
+    for (std::size_t i = 0; i < experts.size(); ++i)
+      answers.push_back(answers_of(config_.expert, experts[i], queries[i], activity[i]));
+    std::vector<bool> silent;
+    for (std::size_t t = 0; t < config_.theta_h_grid.size(); ++t) {
+      const std::uint32_t theta = config_.theta_h_grid[t];
+      const OwnScores fused = fuse_own(answers, config_.calibration.first, n, own.first, own.count, n, theta, config_.fusion);
+      if (t == 0) silent = gather_silent(comm_, fused.silent);  // the same for every theta_h
+      const RankedPlaces ranked = gather_ranking(comm_, fused.block);
+      if (!comm_.is_root()) continue;
+      const double p = ensemble::evaluate(ranked, *truth, silent).p_at_100r;
+      json point = {{"theta_h", theta}, {"p_at_100r", p}};
+      if (theta_grid) point["theta_test_mv"] = theta_test;
+      curve.push_back(point);
+      if (p > best) {
+        best = p;
+        theta_h_ = theta;
+        best_theta_test = theta_test;
+      }
     }
   }
   theta_h_ = static_cast<std::uint32_t>(std::stoul(comm_.broadcast(std::to_string(theta_h_))));
+  config_.expert.theta_test_mv = std::stod(comm_.broadcast(fmt::format("{:.17g}", best_theta_test)));
+  const auto record = responses(true, Pass::Record, "record");
+  const auto queries = responses(true, Pass::Query, "calibration queries");
+  std::vector<std::vector<std::uint32_t>> activity;
+  for (std::size_t i = 0; i < experts.size(); ++i) activity.push_back(place_activity(record[i].counts));
   json per_expert = json::array();
   for (std::size_t i = 0; i < experts.size(); ++i) {
     std::size_t silent_own = 0;
@@ -475,17 +504,37 @@ void VprPipeline::calibrate() {
   }
   per_expert = gather_arrays(comm_, per_expert);
   if (comm_.is_root()) {
-    const json result = {{"theta_h", theta_h_}, {"fusion", to_string(config_.fusion)}, {"experts", per_expert},
-                         {"p_at_100r", best},
-                         {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid, "
-                                                   "first of equals",
-                                                   config_.calibration.first, config_.calibration.last - 1,
-                                                   blocks_of(true, false).size())},
-                         {"curve", curve}};
+    json result = {{"theta_h", theta_h_}, {"fusion", to_string(config_.fusion)}, {"experts", per_expert},
+                   {"p_at_100r", best},
+                   {"chosen_on", fmt::format("calibration places {}..{} ({} experts), best P@100R over the grid{}, "
+                                             "first of equals",
+                                             config_.calibration.first, config_.calibration.last - 1,
+                                             blocks_of(true, false).size(),
+                                             theta_grid ? "s of theta_test_mv and theta_h" : "")},
+                   {"curve", curve}};
+    if (theta_grid) result["theta_test_mv"] = config_.expert.theta_test_mv;
     write_file_atomically(out_ / "calibration.json", result.dump(2));
-    spdlog::info("calibrate: theta_h = {} (P@100R {:.3f} on the calibration block)", theta_h_, best);
+    spdlog::info("calibrate: theta_h = {}{} (P@100R {:.3f} on the calibration block)", theta_h_,
+                 theta_grid ? fmt::format(", uniform theta {} mV", config_.expert.theta_test_mv) : "", best);
   }
   record_stage_time("calibrate", seconds_since(start));
+}
+
+void VprPipeline::adopt_calibrated_theta_test(const json& calibration, const fs::path& file) {
+  if (config_.theta_test_grid_mv.empty()) return;
+  std::string value;
+  if (comm_.is_root()) {
+    const json* theta = calibration.contains("theta_test_mv") ? &calibration["theta_test_mv"] : nullptr;
+    const bool in_grid = theta && theta->is_number() &&
+                         std::find(config_.theta_test_grid_mv.begin(), config_.theta_test_grid_mv.end(),
+                                   theta->get<double>()) != config_.theta_test_grid_mv.end();
+    if (!in_grid)
+      throw DataError(fmt::format("{}: field 'theta_test_mv' is {}, expected one of the configuration's "
+                                  "regularisation.theta_test_grid_mv (run the calibrate stage again)",
+                                  file.string(), theta ? theta->dump() : std::string("missing")));
+    value = fmt::format("{:.17g}", theta->get<double>());
+  }
+  config_.expert.theta_test_mv = std::stod(comm_.broadcast(value));
 }
 
 void VprPipeline::evaluate() {
@@ -498,6 +547,7 @@ void VprPipeline::evaluate() {
   const auto calibrated = static_cast<std::uint32_t>(std::stoul(
       comm_.broadcast(comm_.is_root() ? std::to_string(calibration.at("theta_h").get<std::uint32_t>()) : "")));
   theta_h_ = config_.test_theta_h(calibrated);
+  adopt_calibrated_theta_test(calibration, out_ / "calibration.json");
   if (comm_.is_root() && theta_h_ != calibrated)
     spdlog::info("evaluate: theta_h = {} on the test block ({} on the calibration block, per recorded place)", theta_h_,
                  calibrated);
@@ -526,25 +576,65 @@ void VprPipeline::evaluate() {
     RankedPlaces ranked;
     std::vector<bool> silent;
     std::vector<TunedParameter> tuned;
+    std::string kind = "ensemble";
+    std::string input = "plain";
+    bool regularised = false;
+    int sequence_length = 1;
+    bool recommended = false;
   };
   std::vector<Scored> methods;
+  const std::string gained_input =
+      config_.expert.input_gain.empty() ? "plain" : fmt::format("{}-input-gain", to_string(config_.expert.input_gain_rule));
   std::string chosen_on = comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string();
   if (theta_h_ != calibrated)
     chosen_on += fmt::format("; {} there, scaled to the test block's {} recorded places", calibrated, config_.test.size());
   const TunedParameter theta_param{"theta_h", theta_h_, chosen_on};
+  std::vector<TunedParameter> method_tuned{theta_param};
+  if (!config_.theta_test_grid_mv.empty())
+    method_tuned.push_back({"theta_test_mv", config_.expert.theta_test_mv, chosen_on});
+  // A method's single-query scores and, after them, the same with every sequence length.
+  const auto add_with_sequences = [&](Scored single, const ScoreBlock& block) {
+    const std::vector<ScoreBlock> sequences = sequence_blocks(comm_, block, config_.sequence_lengths);
+    const std::vector<bool> single_silent = single.silent;
+    const std::string name = single.method;
+    methods.push_back(std::move(single));
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      Scored seq = methods.back();
+      const int length = config_.sequence_lengths[i];
+      seq.method = fmt::format("{} + sequence L={}", name, length);
+      seq.ranked = gather_ranking(comm_, sequences[i]);
+      seq.silent = comm_.is_root() && !single_silent.empty() ? sequence_silent(single_silent, length) : std::vector<bool>{};
+      seq.tuned.push_back({"sequence_length", length, "reported"});
+      seq.sequence_length = length;
+      methods.push_back(std::move(seq));
+    }
+  };
   if (config_.sad) {
-    const auto& references = data_->references.front();
+    // SAD against every reference traverse on its own and, with several, a place's best SAD over
+    // its reference images; on the plain images and on the gained ones the experts see.
     const auto own_first = static_cast<std::ptrdiff_t>(config_.test.first + own.first);
-    const std::vector<PlaceImage> refs(references.begin() + own_first,
-                                       references.begin() + own_first + static_cast<std::ptrdiff_t>(own.count));
     const std::vector<PlaceImage> qs(data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.first),
                                      data_->queries.begin() + static_cast<std::ptrdiff_t>(config_.test.last));
-    const ScoreBlock sad{sad_scores(refs, qs, config_.threads), own.first, n};
-    methods.push_back({"sad", gather_ranking(comm_, sad), {}, {}});
-    if (!config_.expert.input_gain.empty()) {  // and on the gained images the experts see
-      const ScoreBlock gained{sad_scores(refs, qs, config_.threads, config_.expert.input_gain), own.first, n};
-      methods.push_back({fmt::format("sad ({} input gain)", to_string(config_.expert.input_gain_rule)),
-                         gather_ranking(comm_, gained), {}, {}});
+    const std::size_t traverses = data_->references.size();
+    std::vector<std::pair<std::string, std::span<const float>>> inputs{{"plain", {}}};
+    if (!config_.expert.input_gain.empty()) inputs.emplace_back(gained_input, config_.expert.input_gain);
+    for (const auto& [input, gain] : inputs) {
+      const std::string on = input == "plain" ? "" : fmt::format(" ({} input gain)", to_string(config_.expert.input_gain_rule));
+      Eigen::MatrixXd best;
+      for (std::size_t r = 0; r < traverses; ++r) {
+        const auto& references = data_->references[r];
+        const std::vector<PlaceImage> refs(references.begin() + own_first,
+                                           references.begin() + own_first + static_cast<std::ptrdiff_t>(own.count));
+        Eigen::MatrixXd scores = sad_scores(refs, qs, config_.threads, gain);
+        if (traverses > 1)
+          methods.push_back({fmt::format("sad{} [reference {}]", on, config_.references[r].folder.generic_string()),
+                             gather_ranking(comm_, ScoreBlock{scores, own.first, n}), {}, {}, "sad", input});
+        best = r == 0 ? std::move(scores) : Eigen::MatrixXd(best.cwiseMax(scores));
+      }
+      const std::string name = traverses > 1 ? fmt::format("sad{} [best of {} reference traverses]", on, traverses)
+                                             : "sad" + on;
+      const ScoreBlock block{std::move(best), own.first, n};
+      add_with_sequences({name, gather_ranking(comm_, block), {}, {}, "sad", input}, block);
     }
   }
   std::vector<bool> silent;  // on rank 0: the queries no expert answered (whatever theta_h)
@@ -555,27 +645,27 @@ void VprPipeline::evaluate() {
     const OwnScores kept = fuse_at(0);
     silent = gather_silent(comm_, kept.silent);
     methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", gather_ranking(comm_, kept.block), silent,
-                       {{"theta_h", 0, "disabled"}}});
+                       {{"theta_h", 0, "disabled"}}, "ensemble", gained_input, false, 1, config_.recommended});
     const OwnScores reg = fuse_at(theta_h_);
     regularised = methods.size();
-    methods.push_back({"ensemble-snn (regularised" + tag + ")", gather_ranking(comm_, reg.block), silent, {theta_param}});
-    const std::vector<ScoreBlock> sequences = sequence_blocks(comm_, reg.block, config_.sequence_lengths);
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      const int length = config_.sequence_lengths[i];
-      methods.push_back({fmt::format("ensemble-snn (regularised{}) + sequence L={}", tag, length),
-                         gather_ranking(comm_, sequences[i]),
-                         comm_.is_root() ? sequence_silent(silent, length) : std::vector<bool>{},
-                         {theta_param, {"sequence_length", length, "reported"}}});
-    }
+    add_with_sequences({"ensemble-snn (regularised" + tag + ")", gather_ranking(comm_, reg.block), silent, method_tuned,
+                        "ensemble", gained_input, true, 1, config_.recommended},
+                       reg.block);
   }
 
   if (config_.templates) {
-    const ScoreBlock templates{template_scores(experts, std::span(data_->queries).subspan(config_.test.first, n),
-                                               config_.test.first + own.first, own.count, config_.threads,
-                                               config_.expert.input_gain),
+    // The queries as the experts see them (their input rates), whatever the input coding.
+    Eigen::MatrixXf inputs(Eigen::Index(config_.expert.inputs), Eigen::Index(n));
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::vector<float> rates = input_rates(data_->queries[config_.test.first + q], config_.expert);
+      inputs.col(Eigen::Index(q)) = Eigen::Map<const Eigen::VectorXf>(rates.data(), Eigen::Index(rates.size()));
+    }
+    const ScoreBlock templates{template_scores_of_inputs(experts, std::move(inputs), config_.test.first + own.first,
+                                                         own.count, config_.threads),
                                own.first, n};
     templates_at = methods.size();
-    methods.push_back({"ensemble templates (learned weights, no spikes)", gather_ranking(comm_, templates), {}, {}});
+    methods.push_back({"ensemble templates (learned weights, no spikes)", gather_ranking(comm_, templates), {}, {},
+                       "templates", gained_input});
   }
 
   // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
@@ -653,7 +743,8 @@ void VprPipeline::evaluate() {
     const std::vector<std::uint32_t> no_activity(n, 0);
     const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
     FusedScores fused = fuse(one, config_.test.first, n, 0);
-    methods.push_back({"single-snn (one neuron per place)", rank_places(fused.scores, 0, n), std::move(fused.silent), {}});
+    methods.push_back({"single-snn (one neuron per place)", rank_places(fused.scores, 0, n), std::move(fused.silent), {},
+                       "single-snn", gained_input});
   }
 
   json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "evaluate") : json::object();
@@ -671,7 +762,8 @@ void VprPipeline::evaluate() {
     const std::string described = truth_description(tolerance);
     for (const Scored& m : methods)
       results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.ranked, truth, m.silent),
-                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION});
+                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION, m.kind, m.input, m.regularised,
+                          m.sequence_length, m.recommended});
   }
 
   struct PrecisionSum {
@@ -733,6 +825,7 @@ VprPipeline::TestSet VprPipeline::test_set() {
   TestSet set;
   const json calibration = read_calibration(out_ / "calibration.json", "the test set", to_string(config_.fusion));
   set.theta_h = config_.test_theta_h(calibration.at("theta_h").get<std::uint32_t>());
+  adopt_calibrated_theta_test(calibration, out_ / "calibration.json");
   set.experts = load_experts(false, false);
   for (const Responses& record : responses(false, Pass::Record, "record", false))
     set.activity.push_back(place_activity(record.counts));

@@ -237,6 +237,8 @@ void read_variants(Table t, ExpertConfig& e) {
   } else if (t.has("theta_test_mv")) {
     t.fail_field("theta_test_mv", "is only used with theta_at_test = \"uniform\"");
   }
+  e.weights_at_test = t.choice<WeightsAtTest>(
+      "weights_at_test", {{"learned", WeightsAtTest::Learned, "reference"}, {"standardised", WeightsAtTest::Standardised}});
   e.input_gain_rule = t.choice<InputGain>(
       "input_gain", {{"none", InputGain::None, "reference"}, {"calibrated", InputGain::Calibrated}});
   if (t.has("input_gain_power") && e.input_gain_rule != InputGain::Calibrated)
@@ -247,6 +249,9 @@ void read_variants(Table t, ExpertConfig& e) {
       t.fail_field("input_gain_max", "is only used with input_gain = \"calibrated\"");
     e.input_gain_max = t.number("input_gain_max", 1.0, 1.0, 1e6);
   }
+  e.input_coding = t.choice<InputCoding>(
+      "input_coding", {{"intensity", InputCoding::Intensity, "reference"}, {"on-off", InputCoding::OnOff}});
+  e.inputs = std::size_t(kPlaceSide * kPlaceSide) * (e.input_coding == InputCoding::OnOff ? 2 : 1);
   e.input_delays = t.choice<InputDelays>(
       "input_delays", {{"per-synapse", InputDelays::PerSynapse, "reference"}, {"per-source", InputDelays::PerSource}});
   e.rest_integration = t.choice<RestIntegration>(
@@ -339,6 +344,11 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
                                                   {"inverse-activity", FusionRule::InverseActivity},
                                                   {"per-expert-normalised", FusionRule::PerExpertNormalised},
                                                   {"first-spike", FusionRule::FirstSpike}});
+    c.theta_test_grid_mv = read_list<int>(*reg, "theta_test_grid_mv", {}, 1, 1000);
+    if (!c.theta_test_grid_mv.empty() && c.expert.theta_at_test != ThetaAtTest::Uniform)
+      reg->fail_field("theta_test_grid_mv", "is only used with variants.theta_at_test = \"uniform\"");
+    if (reg->has("theta_test_grid_mv") && c.theta_test_grid_mv.empty())
+      reg->fail_field("theta_test_grid_mv", "is empty, expected at least one value");
     using Transfer = ProtocolConfig::ThetaHTransfer;
     c.theta_h_transfer = reg->choice<Transfer>(
         "theta_h_transfer", {{"unchanged", Transfer::Unchanged, "reference"}, {"per-recorded-place", Transfer::PerRecordedPlace}});
@@ -349,6 +359,7 @@ ProtocolConfig parse_protocol_config(const std::string& text, const std::string&
     c.sad = ev->get<bool>("sad", c.sad);
     c.single_snn = ev->get<bool>("single_snn", c.single_snn);
     c.templates = ev->get<bool>("templates", c.templates);
+    c.recommended = ev->get<bool>("recommended", c.recommended);
     ev->finish();
   }
   top.finish();

@@ -33,6 +33,11 @@ nlohmann::ordered_json entry_to_json(const MethodResult& result) {
   nlohmann::ordered_json entry;
   entry["protocol"] = result.protocol;
   entry["method"] = result.method;
+  entry["kind"] = result.kind;
+  entry["input"] = result.input;
+  entry["regularised"] = result.regularised;
+  entry["sequence_length"] = result.sequence_length;
+  entry["recommended"] = result.recommended;
   entry["ground_truth"] = result.ground_truth;
   entry["queries"] = evaluation.queries;
   entry["places"] = evaluation.places;
@@ -362,15 +367,16 @@ std::string results_csv(std::span<const MethodResult> results) {
       if (std::find(stages.begin(), stages.end(), stage.stage) == stages.end()) stages.push_back(stage.stage);
     }
   }
-  std::string csv = "protocol,method,ground_truth,queries,places,silent_queries,p_at_100r";
+  std::string csv = "protocol,method,kind,input,regularised,sequence_length,recommended,ground_truth,queries,places,silent_queries,p_at_100r";
   for (const int n : kReportedRecallN) csv += fmt::format(",recall_at_{}", n);
   csv += ",pr_auc,recall_at_100p,ties,seed,tuned,software_version";
   for (const std::string& stage : stages) csv += "," + csv_field("seconds_" + stage);
   csv += '\n';
   for (const MethodResult& result : results) {
     const Evaluation& evaluation = result.evaluation;
-    csv += fmt::format("{},{},{},{},{},{},{}", csv_field(result.protocol), csv_field(result.method),
-                       csv_field(result.ground_truth), evaluation.queries, evaluation.places, evaluation.silent,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", csv_field(result.protocol), csv_field(result.method),
+                       csv_field(result.kind), csv_field(result.input), result.regularised, result.sequence_length,
+                       result.recommended, csv_field(result.ground_truth), evaluation.queries, evaluation.places, evaluation.silent,
                        evaluation.p_at_100r);
     for (const int n : kReportedRecallN) csv += fmt::format(",{}", evaluation.recall_at(n));
     csv += fmt::format(",{},{},{},{},{},{}", evaluation.pr_auc, evaluation.recall_at_100p, evaluation.ties, result.seed,

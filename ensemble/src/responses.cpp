@@ -1,6 +1,7 @@
 #include "neuroshard/ensemble/responses.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -13,6 +14,18 @@ ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model
       const double sum = result.weights.col(j).cast<double>().sum();
       if (sum > 0) result.weights.col(j) = (result.weights.col(j).cast<double>() * (config.normalisation_total / sum)).cast<float>();
     }
+  if (config.weights_at_test == WeightsAtTest::Standardised && result.weights.size() > 0) {
+    // One offset and one scale for every neuron of every expert, so that drives compare across experts.
+    const double inputs = double(result.weights.rows());
+    const double offset = 3.0 / std::sqrt(inputs), scale = config.normalisation_total / (inputs * offset);
+    for (Eigen::Index j = 0; j < result.weights.cols(); ++j) {
+      Eigen::VectorXd w = result.weights.col(j).cast<double>();
+      w.array() -= w.mean();
+      const double norm = w.norm();
+      w = norm > 0 ? Eigen::VectorXd(w / norm) : Eigen::VectorXd::Zero(w.size());
+      result.weights.col(j) = ((w.array() + offset).max(0.0) * scale).cast<float>().matrix();
+    }
+  }
   if (config.theta_at_test == ThetaAtTest::Mean && !model.theta_mv.empty()) {
     const double mean = std::accumulate(model.theta_mv.begin(), model.theta_mv.end(), 0.0) /
                         static_cast<double>(model.theta_mv.size());

@@ -29,16 +29,22 @@ Eigen::MatrixXd template_scores(std::span<const ExpertModel> experts, std::span<
   for (std::size_t q = 0; q < queries.size(); ++q)
     for (std::size_t i = 0; i < queries[q].size(); ++i)
       pixels(Eigen::Index(i), Eigen::Index(q)) = float(queries[q][i]) * (gain.empty() ? 1.f : gain[i]);
-  const Eigen::MatrixXf images = unit_centred_columns(std::move(pixels));
+  return template_scores_of_inputs(experts, std::move(pixels), first_place, places, threads);
+}
+
+Eigen::MatrixXd template_scores_of_inputs(std::span<const ExpertModel> experts, Eigen::MatrixXf inputs,
+                                          std::size_t first_place, std::size_t places, unsigned threads) {
+  const Eigen::Index query_count = inputs.cols();
+  const Eigen::MatrixXf images = unit_centred_columns(std::move(inputs));
   for (const ExpertModel& e : experts) {
     if (e.weights.rows() != images.rows())
-      fail_parameter("template_scores: expert {} has {} inputs, the images have {} pixels", e.block, e.weights.rows(),
+      fail_parameter("template_scores: expert {} has {} inputs, the queries {}", e.block, e.weights.rows(),
                      images.rows());
     if (e.first_place < first_place || e.first_place + e.places > first_place + places)
       fail_parameter("template_scores: expert {} covers places {}..{}, outside the scored places {}..{}", e.block,
                      e.first_place, e.first_place + e.places - 1, first_place, first_place + places - 1);
   }
-  Eigen::MatrixXd scores = Eigen::MatrixXd::Constant(Eigen::Index(queries.size()), Eigen::Index(places), -1.0);
+  Eigen::MatrixXd scores = Eigen::MatrixXd::Constant(query_count, Eigen::Index(places), -1.0);
   // Experts cover disjoint places, so each worker writes its own columns.
   parallel_for(experts.size(), threads, [&](std::size_t k) {
     const ExpertModel& e = experts[k];

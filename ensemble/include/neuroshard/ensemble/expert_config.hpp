@@ -22,10 +22,29 @@ enum class ThetaAtTest {
             // compare on their drive alone, not on how high each expert's thresholds grew
 };
 
+// What each neuron's input weights are while the expert answers queries.
+enum class WeightsAtTest {
+  Learned,       // the reference: the trained weights
+  Standardised,  // each neuron's weights centred, scaled to unit length and lifted by one offset common
+                 // to every neuron of every expert (3 / sqrt(inputs), negative remainders cut to 0),
+                 // then scaled so that they sum to the normalisation total: a neuron's drive w.x then
+                 // ranks the neurons as the correlation of its weights with the input does, instead
+                 // of favouring neurons whose weights are spread evenly
+};
+
 // The per-input gain on the Poisson rates (a training-time variant: the experts learn what it shows).
 enum class InputGain {
   None,        // the reference: rate = pixel / intensity
   Calibrated,  // pixels stable between the traverses on the calibration block weigh more (input_gain.hpp)
+};
+
+// How a pre-processed image becomes input rates (a training-time variant: the network's inputs).
+enum class InputCoding {
+  Intensity,  // the reference: one input per pixel, rate = pixel / intensity
+  OnOff,      // two inputs per pixel, as retinal on and off cells: the pixel's distance above and below
+              // mid-grey, each scaled to the full 0..255 range (on = 2 max(p - 127.5, 0), off =
+              // 2 max(127.5 - p, 0)), so that a neuron's drive w.x rewards dark pixels where its
+              // place is dark as well as bright ones where it is bright
 };
 
 // How the input synapses' delays are drawn (a training-time variant: part of the network).
@@ -60,7 +79,8 @@ struct QuerySchedule {
 };
 
 struct ExpertConfig {
-  std::size_t inputs = 784;
+  std::size_t inputs = 784;  // pixels, twice that with InputCoding::OnOff
+  InputCoding input_coding = InputCoding::Intensity;
   std::size_t excitatory = 400;  // and as many inhibitory neurons
   double dt_ms = 0.1;
   models::LifCondAdaptive::Parameters exc{};
@@ -84,7 +104,7 @@ struct ExpertConfig {
   InputGain input_gain_rule = InputGain::None;
   double input_gain_power = 1.0;  // InputGain::Calibrated: gain_i proportional to (1 / d_i)^power
   double input_gain_max = 0.0;    // InputGain::Calibrated: gains bounded to [1 / max, max]; 0: unbounded
-  std::vector<float> input_gain;  // empty with InputGain::None
+  std::vector<float> input_gain;  // one per pixel (the inputs of a pixel share it); empty with InputGain::None
   int epochs = 60;
   int assignment_epochs = 5;
   double normalisation_total = 78.0;
@@ -93,6 +113,7 @@ struct ExpertConfig {
   // trained expert before it answers, so the same trained experts serve every variant.
   bool renormalise_after_training = false;  // rescale each neuron's input weights to the total once more
   ThetaAtTest theta_at_test = ThetaAtTest::Learned;
+  WeightsAtTest weights_at_test = WeightsAtTest::Learned;
   double theta_test_mv = 0;  // the one theta of ThetaAtTest::Uniform
   QuerySchedule query{};
 
@@ -104,14 +125,16 @@ struct ExpertConfig {
   std::string describe() const;
 };
 
-// The Poisson rate (Hz) of every input for an image: rates_hz at the configured intensity, times
-// each input's gain when the configuration has one.
+// The Poisson rate (Hz) of every input for an image: rates_hz at the configured intensity (on
+// and off inputs with InputCoding::OnOff), times each pixel's gain when the configuration has one.
 std::vector<float> input_rates(const PlaceImage& image, const ExpertConfig& config);
 
 std::string_view to_string(ThetaAtTest value);
 std::string_view to_string(InputGain value);
 std::string_view to_string(QueryMode value);
 std::string_view to_string(InputDelays value);
+std::string_view to_string(InputCoding value);
+std::string_view to_string(WeightsAtTest value);
 std::string_view to_string(RestIntegration value);
 
 }  // namespace neuroshard::ensemble

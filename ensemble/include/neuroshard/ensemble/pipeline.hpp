@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,6 +88,8 @@ class VprPipeline {
   std::vector<ExpertModel> load_experts(bool calibration, bool own_only = true) const;
   // Runs (or loads, when already on disk) one pass for the chosen blocks.
   std::vector<Responses> responses(bool calibration, Pass pass, const std::string& stage, bool own_only = true);
+  // With a theta grid: the uniform theta calibration.json holds (read on rank 0, sent to all).
+  void adopt_calibrated_theta_test(const nlohmann::json& calibration, const std::filesystem::path& file);
   // Collective: the longest time of any rank, written by rank 0.
   void record_stage_time(const std::string& stage, double seconds);
 

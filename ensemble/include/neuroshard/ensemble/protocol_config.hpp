@@ -62,10 +62,15 @@ struct ProtocolConfig {
   } theta_h_transfer = ThetaHTransfer::Unchanged;
   // The theta_h the test block uses for one chosen on the calibration block.
   std::uint32_t test_theta_h(std::uint32_t calibrated) const;
+  // With theta_at_test = "uniform": the thetas (mV) the calibrate stage chooses the uniform one
+  // from, together with theta_h (best calibration P@100R over both grids); empty: theta_test_mv as
+  // configured.
+  std::vector<int> theta_test_grid_mv;
   std::vector<int> sequence_lengths{2, 4, 6, 10};
   bool sad = true;         // the SAD baseline on identical input
   bool single_snn = false;  // the single non-modular SNN baseline (one neuron per place)
   bool templates = true;    // the experts' weights read as templates, without spikes (template_readout.hpp)
+  bool recommended = false;  // the project's recommended method (configs/recommended/): marks its ensemble entries
 };
 
 // Loads a .toml or .json file. data_root_override replaces [data].root when given.

@@ -38,11 +38,17 @@ struct MethodResult {
   std::uint64_t seed = 0;
   std::vector<StageTime> stage_seconds;  // in the order the stages ran
   std::string software_version;
+  // What the entry is, for programs that read results.json:
+  std::string kind = "ensemble";  // "sad", "ensemble", "templates" or "single-snn"
+  std::string input = "plain";    // "plain" or the name of the transformation the images went through
+  bool regularised = false;       // hyperactive neurons removed (theta_h > 0)
+  int sequence_length = 1;        // 1 for single queries
+  bool recommended = false;       // an entry of the recommended method (configs/recommended/)
 };
 
 // The results.json document:
 // {"format": "neuroshard-results", "format_version": 1, "results": [entry, ...]} where an entry
-// holds protocol, method, ground_truth, queries, places, silent_queries, p_at_100r,
+// holds protocol, method, kind, input, regularised, sequence_length, recommended, ground_truth, queries, places, silent_queries, p_at_100r,
 // recall_at {"1", "5", "10", "15", "20", "25"}, pr_auc, pr_auc_rule, recall_at_100p, ties,
 // tuned [{name, value, source}], seed, stage_seconds {stage: seconds}, software_version and
 // curves {precision_recall: {threshold: [...], precision: [...], recall: [...]} (index i is the

@@ -22,4 +22,9 @@ Eigen::MatrixXd template_scores(std::span<const ExpertModel> experts, std::span<
                                 std::size_t first_place, std::size_t places, unsigned threads = 0,
                                 std::span<const float> gain = {});
 
+// The same for the queries' input vectors (inputs x queries, e.g. the rates input_rates gives, so
+// that the correlation sees what the experts see whatever the input coding).
+Eigen::MatrixXd template_scores_of_inputs(std::span<const ExpertModel> experts, Eigen::MatrixXf inputs,
+                                          std::size_t first_place, std::size_t places, unsigned threads = 0);
+
 }  // namespace neuroshard::ensemble
