@@ -445,6 +445,7 @@ void VprPipeline::record() {
 void VprPipeline::calibrate() {
   if (comm_.is_root()) discard_results(out_);
   const auto start = Clock::now();
+  load_data();  // the ground truth below reads it before any pass does
   const auto experts = load_experts(true);
   const std::size_t n = config_.calibration.size();
   const OwnPlaces own = own_places(true);
@@ -597,9 +598,10 @@ void VprPipeline::evaluate() {
     const std::vector<ScoreBlock> sequences = sequence_blocks(comm_, block, config_.sequence_lengths);
     const std::vector<bool> single_silent = single.silent;
     const std::string name = single.method;
+    const std::size_t single_at = methods.size();
     methods.push_back(std::move(single));
     for (std::size_t i = 0; i < sequences.size(); ++i) {
-      Scored seq = methods.back();
+      Scored seq = methods[single_at];  // not the previous length's entry: its tuned parameters too
       const int length = config_.sequence_lengths[i];
       seq.method = fmt::format("{} + sequence L={}", name, length);
       seq.ranked = gather_ranking(comm_, sequences[i]);
