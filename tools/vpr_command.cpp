@@ -34,7 +34,9 @@ struct VprOptions {
   bool no_progress = false;
 };
 
-void run_stage_on(const ensemble::Communicator& world, const std::string& stage, const VprOptions& options) {
+// Runs one stage of one configuration; on rank 0 returns the results of an evaluation.
+std::vector<ensemble::MethodResult> run_stage_on(const ensemble::Communicator& world, const std::string& stage,
+                                                 const VprOptions& options, bool print = true) {
   const fs::path config_file = config_path(options.config);
   ensemble::ProtocolConfig config = load_command_config(config_file, options.data_root, options.threads);
   if (options.query_mode == "exact") config.expert.query.mode = ensemble::QueryMode::Exact;
@@ -57,12 +59,47 @@ void run_stage_on(const ensemble::Communicator& world, const std::string& stage,
     if (stage == "calibrate") pipeline.calibrate();
     if (stage == "evaluate") pipeline.evaluate();
   });
-  if (world.is_root() && (stage == "run" || stage == "evaluate")) {
+  if (print && world.is_root() && (stage == "run" || stage == "evaluate")) {
     std::cout << ensemble::comparison_table(pipeline.results());
     const bool scaled = config.theta_h_transfer == ensemble::ProtocolConfig::ThetaHTransfer::PerRecordedPlace;
     std::cout << fmt::format("theta_h = {} (chosen on the calibration block{}); results in {}\n", pipeline.theta_h(),
                              scaled ? ", then scaled per recorded place" : "", (out / "results.json").string());
   }
+  return world.is_root() ? pipeline.results() : std::vector<ensemble::MethodResult>{};
+}
+
+// The main job (`vpr run` without --config): the embedded data set with the faithful reference
+// method and with the recommended one (configs/recommended/ beside the default configuration),
+// then one table of their single-query and L = 10 rows side by side.
+void run_main_job(const ensemble::Communicator& world, const VprOptions& options) {
+  const std::vector<ensemble::MethodResult> faithful = run_stage_on(world, "run", options, false);
+  VprOptions recommended = options;
+  const fs::path default_config = config_path("");
+  recommended.config = (default_config.parent_path() / "recommended" / "nordland-mini.toml").string();
+  const std::string faithful_out =
+      options.out.empty()
+          ? (fs::path("neuroshard-out") / load_command_config(default_config, options.data_root, options.threads).protocol)
+                .string()
+          : options.out;
+  recommended.out = faithful_out + "-recommended";
+  if (!options.experts.empty()) recommended.experts.clear();  // its experts are trained by another rule
+  const std::vector<ensemble::MethodResult> best = run_stage_on(world, "run", recommended, false);
+  if (!world.is_root()) return;
+  std::vector<ensemble::MethodResult> rows;
+  const auto shown = [](const ensemble::MethodResult& r) {
+    return (r.sequence_length == 1 || r.sequence_length == 10) && r.method.find("[tolerance") == std::string::npos;
+  };
+  for (const auto& r : faithful)
+    if (shown(r) && r.kind != "templates") rows.push_back(r);
+  for (auto r : best)
+    if (shown(r) && (r.kind == "ensemble" || r.input != "plain")) {
+      if (r.kind == "ensemble") r.method = "[recommended] " + r.method;
+      rows.push_back(std::move(r));
+    }
+  std::cout << ensemble::comparison_table(rows);
+  std::cout << fmt::format("faithful method: {}; recommended method: {} (every entry, the calibration and the curves "
+                           "in their results.json)\n",
+                           faithful_out, recommended.out);
 }
 
 // The stage on every process of the run. A failure on one rank ends them all: the others would
@@ -75,7 +112,10 @@ void run_stage(const std::string& stage, const VprOptions& options) {
     spdlog::set_pattern(fmt::format("[%H:%M:%S] %^%l%$ rank {}: %v", world->rank()));
   }
   try {
-    run_stage_on(*world, stage, options);
+    if (stage == "run" && options.config.empty())
+      run_main_job(*world, options);
+    else
+      run_stage_on(*world, stage, options);
   } catch (const std::exception& e) {
     if (world->size() == 1) throw;
     const bool interrupted = dynamic_cast<const Interrupted*>(&e) != nullptr;

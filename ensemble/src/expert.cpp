@@ -150,4 +150,20 @@ std::vector<float> ExpertNetwork::theta_mv() const {
   return theta;
 }
 
+void ExpertNetwork::hold_thresholds(const std::vector<bool>& may_fire) {
+  release_thresholds();
+  constexpr double kOutOfReach = 1e4;  // mV above any membrane potential the model reaches
+  for (Index j = 0; j < config_.excitatory; ++j) {
+    if (may_fire[j]) continue;
+    held_theta_.emplace_back(j, exc_->state().theta(j));
+    exc_->state().set_theta(j, held_theta_.back().second + kOutOfReach);
+  }
+}
+
+void ExpertNetwork::release_thresholds() {
+  // A held neuron cannot fire, so its theta only decayed while held: it gets back the value it had.
+  for (const auto& [j, theta] : held_theta_) exc_->state().set_theta(j, theta);
+  held_theta_.clear();
+}
+
 }  // namespace neuroshard::ensemble

@@ -22,6 +22,9 @@ std::string_view to_string(QueryMode value) { return value == QueryMode::Exact ?
 std::string_view to_string(RestIntegration value) {
   return value == RestIntegration::Stepped ? "stepped" : "closed-form";
 }
+std::string_view to_string(TrainingRule value) {
+  return value == TrainingRule::Unsupervised ? "unsupervised" : "place-labelled";
+}
 std::string_view to_string(WeightsAtTest value) {
   return value == WeightsAtTest::Learned ? "learned" : "standardised";
 }
@@ -48,6 +51,8 @@ std::string ExpertConfig::describe_training() const {
       stimulus_ms, rest_ms, initial_rest_ms, intensity, epochs, assignment_epochs, normalisation_total) +
          // Only an input coding, a gain rule, per-source delays or closed-form rests are spelled out, so that hashes
          // of configurations without them are those written before the variants existed.
+         (training_rule == TrainingRule::Unsupervised ? std::string()
+                                                      : fmt::format(" training_rule={}", to_string(training_rule))) +
          (input_coding == InputCoding::Intensity ? std::string()
                                                  : fmt::format(" input_coding={}", to_string(input_coding))) +
          (input_delays == InputDelays::PerSynapse ? std::string()

@@ -214,6 +214,8 @@ void read_network(Table t, ExpertConfig& e) {
 }
 
 void read_training(Table t, ExpertConfig& e) {
+  e.training_rule = t.choice<TrainingRule>(
+      "rule", {{"unsupervised", TrainingRule::Unsupervised, "reference"}, {"place-labelled", TrainingRule::PlaceLabelled}});
   e.epochs = static_cast<int>(t.count("epochs", static_cast<std::size_t>(e.epochs), 1, 100000));
   e.assignment_epochs = static_cast<int>(t.count("assignment_epochs", static_cast<std::size_t>(e.assignment_epochs), 1, 100000));
   if (e.assignment_epochs > e.epochs)

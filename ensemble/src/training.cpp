@@ -27,6 +27,9 @@ ExpertModel train_expert(const ExpertConfig& config, ExpertModel model, const Pl
     fail_parameter("assignment_epochs must be in [1, epochs = {}], got {}", config.epochs, config.assignment_epochs);
 
   ExpertNetwork network(config, model, Pass::Train);
+  const bool labelled = config.training_rule == TrainingRule::PlaceLabelled;
+  const auto own_place = [&](std::size_t neuron) { return neuron % model.places; };
+  std::vector<bool> may_fire(config.excitatory);
   Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.places),
                                                  static_cast<Eigen::Index>(config.excitatory));
   const std::size_t total = static_cast<std::size_t>(config.epochs) * references.size() * model.places;
@@ -35,6 +38,10 @@ ExpertModel train_expert(const ExpertConfig& config, ExpertModel model, const Pl
     const bool counted = epoch >= config.epochs - config.assignment_epochs;
     for (const auto& traverse : references)
       for (std::size_t place = 0; place < model.places; ++place) {
+        if (labelled) {
+          for (std::size_t e = 0; e < config.excitatory; ++e) may_fire[e] = own_place(e) == place;
+          network.hold_thresholds(may_fire);
+        }
         const auto spikes = network.present(traverse[place], true);
         if (counted)
           for (std::size_t e = 0; e < spikes.size(); ++e)
@@ -42,9 +49,12 @@ ExpertModel train_expert(const ExpertConfig& config, ExpertModel model, const Pl
         if (progress) progress(++done, total);
       }
   }
+  network.release_thresholds();
   model.weights = network.weights();
   model.theta_mv = network.theta_mv();
   model.assignment = assign_neurons(counts);
+  if (labelled)
+    for (std::size_t e = 0; e < config.excitatory; ++e) model.assignment[e] = static_cast<std::int32_t>(own_place(e));
   return model;
 }
 

@@ -64,6 +64,10 @@ class ExpertNetwork {
   // Current learned state.
   Eigen::MatrixXf weights() const;
   std::vector<float> theta_mv() const;
+  // Holds the thresholds of the neurons not in `may_fire` out of reach for the presentations that
+  // follow (none can fire), until release_thresholds() gives every one back its own theta.
+  void hold_thresholds(const std::vector<bool>& may_fire);
+  void release_thresholds();
   void normalise_weights();
 
   // Input spikes that reached an excitatory neuron (none in QueryMode::MeanDrive).
@@ -85,6 +89,7 @@ class ExpertNetwork {
   Population<models::LifCondAdaptive>* exc_;
   Population<models::LifCond>* inh_;
   MatrixProjection<models::TraceStdp>* plastic_ = nullptr;  // exact mode
+  std::vector<std::pair<Index, double>> held_theta_;  // neurons held by hold_thresholds, and their theta
   models::LifCondAdaptive::State settled_exc_;              // mean-drive mode: where each presentation starts
   models::LifCond::State settled_inh_;
   SpikeCountMonitor* counts_;

@@ -47,6 +47,15 @@ enum class InputCoding {
               // place is dark as well as bright ones where it is bright
 };
 
+// How training decides which neurons learn which place (a training-time variant).
+enum class TrainingRule {
+  Unsupervised,   // the reference: neurons compete freely; each is assigned afterwards to the place it
+                  // fired for most in the last assignment epochs
+  PlaceLabelled,  // neuron j belongs to place j mod places from the start; while a place is shown only
+                  // its own neurons can fire (the others' thresholds are held out of reach), so they
+                  // compete among themselves and every place gets excitatory/places neurons
+};
+
 // How the input synapses' delays are drawn (a training-time variant: part of the network).
 enum class InputDelays {
   PerSynapse,  // the reference: every input synapse its own delay U[0, max_delay_ms)
@@ -105,6 +114,7 @@ struct ExpertConfig {
   double input_gain_power = 1.0;  // InputGain::Calibrated: gain_i proportional to (1 / d_i)^power
   double input_gain_max = 0.0;    // InputGain::Calibrated: gains bounded to [1 / max, max]; 0: unbounded
   std::vector<float> input_gain;  // one per pixel (the inputs of a pixel share it); empty with InputGain::None
+  TrainingRule training_rule = TrainingRule::Unsupervised;
   int epochs = 60;
   int assignment_epochs = 5;
   double normalisation_total = 78.0;
@@ -135,6 +145,7 @@ std::string_view to_string(QueryMode value);
 std::string_view to_string(InputDelays value);
 std::string_view to_string(InputCoding value);
 std::string_view to_string(WeightsAtTest value);
+std::string_view to_string(TrainingRule value);
 std::string_view to_string(RestIntegration value);
 
 }  // namespace neuroshard::ensemble
