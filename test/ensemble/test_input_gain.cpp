@@ -117,7 +117,7 @@ TEST(InputGain, AnExpertRefusesARuleWithoutItsGains) {
     ExpertNetwork network(config, model, Pass::Record);
     FAIL() << "an expert without its gains was built";
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("input gain 'calibrated' holds 0 values, expected one per input (784)"),
+    EXPECT_NE(std::string(e.what()).find("input gain 'calibrated' holds 0 values, expected one per pixel (784)"),
               std::string::npos)
         << e.what();
   }
@@ -140,6 +140,92 @@ TEST(InputGain, AGainedImageDrivesTheExpertLikeTheScaledImage) {
   std::uint64_t spikes = 0;
   for (auto c : ca) spikes += c;
   EXPECT_GT(spikes, 0u);
+}
+
+// On-off coding: pixel p gives an on input 2 max(p - 127.5, 0) / intensity and an off input
+// 2 max(127.5 - p, 0) / intensity (pixel i's off input is input 784 + i), both times the pixel's gain.
+TEST(InputCoding, OnOffGivesEachPixelAnOnAndAnOffInput) {
+  ExpertConfig config;  // intensity 4
+  config.input_coding = InputCoding::OnOff;
+  config.inputs = 1568;
+  PlaceImage image = filled(128);
+  image[0] = 0, image[1] = 127, image[2] = 128, image[3] = 255;
+  const std::vector<float> rates = input_rates(image, config);
+  ASSERT_EQ(rates.size(), 1568u);
+  constexpr std::size_t kOff = 784;
+  EXPECT_FLOAT_EQ(rates[0], 0.f);  // 0: 2 x 127.5 below mid-grey
+  EXPECT_FLOAT_EQ(rates[kOff + 0], 63.75f);
+  EXPECT_FLOAT_EQ(rates[1], 0.f);  // 127: 2 x 0.5 below
+  EXPECT_FLOAT_EQ(rates[kOff + 1], 0.25f);
+  EXPECT_FLOAT_EQ(rates[2], 0.25f);  // 128: 2 x 0.5 above
+  EXPECT_FLOAT_EQ(rates[kOff + 2], 0.f);
+  EXPECT_FLOAT_EQ(rates[3], 63.75f);  // 255: 2 x 127.5 above
+  EXPECT_FLOAT_EQ(rates[kOff + 3], 0.f);
+  for (std::size_t i = 4; i < 784; ++i) {
+    ASSERT_FLOAT_EQ(rates[i], 0.25f) << i;
+    ASSERT_FLOAT_EQ(rates[kOff + i], 0.f) << i;
+  }
+  config.intensity = 2;
+  EXPECT_FLOAT_EQ(input_rates(image, config)[kOff + 0], 127.5f);
+  EXPECT_FLOAT_EQ(input_rates(image, config)[3], 127.5f);
+
+  // A pixel's gain weighs both its inputs.
+  config.intensity = 4;
+  config.input_gain_rule = InputGain::Calibrated;
+  config.input_gain.assign(784, 1.f);
+  config.input_gain[0] = 2.f, config.input_gain[1] = 0.5f, config.input_gain[2] = 3.f, config.input_gain[3] = 1.5f;
+  const std::vector<float> gained = input_rates(image, config);
+  ASSERT_EQ(gained.size(), 1568u);
+  EXPECT_FLOAT_EQ(gained[0], 0.f);
+  EXPECT_FLOAT_EQ(gained[kOff + 0], 127.5f);
+  EXPECT_FLOAT_EQ(gained[1], 0.f);
+  EXPECT_FLOAT_EQ(gained[kOff + 1], 0.125f);
+  EXPECT_FLOAT_EQ(gained[2], 0.75f);
+  EXPECT_FLOAT_EQ(gained[kOff + 2], 0.f);
+  EXPECT_FLOAT_EQ(gained[3], 95.625f);
+  EXPECT_FLOAT_EQ(gained[kOff + 3], 0.f);
+  EXPECT_FLOAT_EQ(gained[4], 0.25f);
+  // One gain per pixel, not per input.
+  config.input_gain.assign(1568, 1.f);
+  try {
+    input_rates(image, config);
+    ADD_FAILURE() << "a gain per input was taken for one per pixel";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("1568 input gains, expected one per pixel (784)"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(InputCoding, TheCodingEntersTheTrainingHash) {
+  ExpertConfig intensity, on_off;
+  on_off.input_coding = InputCoding::OnOff;
+  on_off.inputs = 1568;
+  EXPECT_NE(on_off.training_hash(), intensity.training_hash());
+  EXPECT_NE(on_off.describe_training().find("input_coding=on-off"), std::string::npos);
+  EXPECT_EQ(intensity.describe_training().find("input_coding"), std::string::npos);  // hashes of before the variant
+  EXPECT_EQ(to_string(InputCoding::OnOff), "on-off");
+}
+
+TEST(InputCoding, ABlackImageDrivesAnOnOffExpertThroughItsOffInputs) {
+  // Intensity coding gives a black image no input at all; on-off coding gives it the off inputs
+  // at 63.75 Hz, and the expert (of 1568 inputs, with a gain per pixel) answers.
+  ExpertConfig intensity;
+  intensity.excitatory = 10;
+  ExpertConfig on_off = intensity;
+  on_off.input_coding = InputCoding::OnOff;
+  on_off.inputs = 1568;
+  on_off.input_gain_rule = InputGain::Calibrated;
+  on_off.input_gain.assign(784, 1.f);
+  const auto spikes_of = [](const ExpertConfig& config) {
+    const ExpertModel model = initial_expert(config, 3, 0, 0, 1);
+    EXPECT_EQ(std::size_t(model.weights.rows()), config.inputs);
+    ExpertNetwork network(config, model, Pass::Record);
+    std::uint64_t spikes = 0;
+    for (auto c : network.present(filled(0), false)) spikes += c;
+    return spikes;
+  };
+  EXPECT_EQ(spikes_of(intensity), 0u);
+  EXPECT_GT(spikes_of(on_off), 0u);
 }
 
 }  // namespace

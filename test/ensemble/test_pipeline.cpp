@@ -2,7 +2,10 @@
 // appears, the results parse, a second run resumes from the files without retraining and gives
 // the same numbers, a lost expert is retrained alone, files that do not fit the configuration are
 // refused, a ground-truth file gives the numbers of the tolerance it encodes, and a failed run
-// leaves no results behind.
+// leaves no results behind. Every result entry says what it is (kind, input, regularised,
+// sequence length, recommended); SAD is reported per reference traverse, as the best over them
+// and with sequence matching; a grid of uniform thetas is calibrated with theta_h and the
+// evaluate stage refuses a calibration.json without one of its thetas.
 #include "neuroshard/ensemble/pipeline.hpp"
 
 #include <gtest/gtest.h>
@@ -17,11 +20,15 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/metrics.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/responses.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
+#include "neuroshard/ensemble/sad.hpp"
+#include "neuroshard/ensemble/traverse.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -76,6 +83,48 @@ json result_numbers(const fs::path& out) {
   for (json& entry : document.at("results")) entry.erase("stage_seconds");
   document.erase("checksum");  // covers the seconds too
   return document;
+}
+
+// The results.json entry of a method, by name (a failure and an empty object when there is none).
+const json& entry_named(const json& results, const std::string& method) {
+  static const json kNone = json::object();
+  for (const json& entry : results)
+    if (entry.at("method") == method) return entry;
+  ADD_FAILURE() << "no result entry '" << method << "'";
+  return kNone;
+}
+
+std::vector<std::string> methods_of(const json& results) {
+  std::vector<std::string> methods;
+  for (const json& entry : results) methods.push_back(entry.at("method").get<std::string>());
+  return methods;
+}
+
+// The fields that say what an entry is: kind, input, regularised, sequence_length, recommended.
+struct EntryKind {
+  std::string kind, input;
+  bool regularised = false;
+  int sequence_length = 1;
+  bool recommended = false;
+  friend bool operator==(const EntryKind&, const EntryKind&) = default;
+  friend std::ostream& operator<<(std::ostream& out, const EntryKind& k) {
+    return out << k.kind << ", " << k.input << ", regularised " << k.regularised << ", L=" << k.sequence_length
+               << ", recommended " << k.recommended;
+  }
+};
+
+EntryKind kind_of(const json& entry) {
+  return {entry.at("kind").get<std::string>(), entry.at("input").get<std::string>(), entry.at("regularised").get<bool>(),
+          entry.at("sequence_length").get<int>(), entry.at("recommended").get<bool>()};
+}
+
+// The regularised single-query ensemble entry.
+const json& regularised_entry(const json& results) {
+  static const json kNone = json::object();
+  for (const json& entry : results)
+    if (entry.at("kind") == "ensemble" && entry.at("regularised") == true && entry.at("sequence_length") == 1) return entry;
+  ADD_FAILURE() << "no regularised ensemble entry";
+  return kNone;
 }
 
 struct FileState {
@@ -153,10 +202,29 @@ TEST_F(Pipeline, WritesEveryFileAndParsableResults) {
   EXPECT_EQ(document.at("format"), "neuroshard-results");
   EXPECT_NO_THROW(check_results_file(out / "results.json"));
   const json& results = document.at("results");
-  // sad, hyperactive kept, regularised, regularised + sequence L=2, templates, single SNN.
-  ASSERT_EQ(results.size(), 6u);
-  EXPECT_EQ(results[0].at("method"), "sad");
-  EXPECT_EQ(results[4].at("method"), "ensemble templates (learned weights, no spikes)");
+  // SAD and the ensemble each alone and with the one sequence length, templates, single SNN.
+  EXPECT_EQ(methods_of(results),
+            (std::vector<std::string>{"sad", "sad + sequence L=2", "ensemble-snn (hyperactive kept)",
+                                      "ensemble-snn (regularised)", "ensemble-snn (regularised) + sequence L=2",
+                                      "ensemble templates (learned weights, no spikes)",
+                                      "single-snn (one neuron per place)"}));
+  ASSERT_EQ(results.size(), 7u);
+  // What each entry is; nothing is recommended without [evaluation] recommended = true.
+  const std::map<std::string, EntryKind> kinds{
+      {"sad", {"sad", "plain", false, 1, false}},
+      {"sad + sequence L=2", {"sad", "plain", false, 2, false}},
+      {"ensemble-snn (hyperactive kept)", {"ensemble", "plain", false, 1, false}},
+      {"ensemble-snn (regularised)", {"ensemble", "plain", true, 1, false}},
+      {"ensemble-snn (regularised) + sequence L=2", {"ensemble", "plain", true, 2, false}},
+      {"ensemble templates (learned weights, no spikes)", {"templates", "plain", false, 1, false}},
+      {"single-snn (one neuron per place)", {"single-snn", "plain", false, 1, false}}};
+  for (const auto& [method, kind] : kinds) EXPECT_EQ(kind_of(entry_named(results, method)), kind) << method;
+  // A sequence entry keeps its method's tuned parameters and adds its length once.
+  const json& sequence_tuned = entry_named(results, "ensemble-snn (regularised) + sequence L=2").at("tuned");
+  ASSERT_EQ(sequence_tuned.size(), 2u);
+  EXPECT_EQ(sequence_tuned[0], entry_named(results, "ensemble-snn (regularised)").at("tuned")[0]);
+  EXPECT_EQ(sequence_tuned[1].at("name"), "sequence_length");
+  EXPECT_EQ(sequence_tuned[1].at("value"), 2);
   const json decision = json::parse(read(out / "diagnostics.json")).at("decision");
   for (const char* method : {"hyperactive_kept", "regularised"}) {
     EXPECT_GE(decision.at("right_expert_chosen").at(method).get<double>(), 0.0) << method;
@@ -213,7 +281,7 @@ TEST_F(Pipeline, ThetaHPerRecordedPlaceScalesTheCalibratedValueToTheTestBlock) {
   EXPECT_EQ(scaled.theta_h(), expected);
   EXPECT_EQ(json::parse(read(out / "diagnostics.json")).at("theta_h"), expected);
   const json results = json::parse(read(out / "results.json"));
-  const json& regularised = results.at("results")[2];
+  const json& regularised = regularised_entry(results.at("results"));
   EXPECT_NE(regularised.at("method").get<std::string>().find("theta_h per recorded place"), std::string::npos);
   EXPECT_EQ(regularised.at("tuned")[0].at("value"), expected);
   EXPECT_NE(regularised.at("tuned")[0].at("source").get<std::string>().find("scaled to the test block's 6 recorded places"),
@@ -239,7 +307,8 @@ TEST_F(Pipeline, TheMeanDriveQueryModeAnswersWithTheSameTrainedExperts) {
   EXPECT_NE(read(out / "counts" / "record-0002.nsc"), read(root_ / "first" / "counts" / "record-0002.nsc"));
   const json exact = result_numbers(root_ / "first"), fast = result_numbers(out);
   ASSERT_EQ(fast.at("results").size(), exact.at("results").size());
-  EXPECT_EQ(fast.at("results")[0], exact.at("results")[0]);  // SAD: the same input
+  for (const char* sad : {"sad", "sad + sequence L=2"})  // SAD: the same input
+    EXPECT_EQ(entry_named(fast.at("results"), sad), entry_named(exact.at("results"), sad)) << sad;
   EXPECT_NO_THROW(check_results_file(out / "results.json"));
 }
 
@@ -258,7 +327,13 @@ TEST_F(Pipeline, FirstSpikeFusionKeepsTheQueriesFirstSpikesAndResumesFromThem) {
   EXPECT_EQ(read(out / "counts" / "query-0002.nsc"), read(root_ / "first" / "counts" / "query-0002.nsc"));
   EXPECT_EQ(files_in(out / "counts").at("record-0002.nsc"), record_before.at("record-0002.nsc"));
   const json results = json::parse(read(out / "results.json"));
-  EXPECT_NE(results.at("results")[2].at("method").get<std::string>().find("first-spike fusion"), std::string::npos);
+  std::size_t ensemble_entries = 0;
+  for (const json& entry : results.at("results")) {
+    if (entry.at("kind") != "ensemble") continue;
+    ++ensemble_entries;
+    EXPECT_NE(entry.at("method").get<std::string>().find("first-spike fusion"), std::string::npos) << entry.at("method");
+  }
+  EXPECT_EQ(ensemble_entries, 3u);  // hyperactive kept, regularised, regularised + sequence L=2
   // A lost first-spike file is answered again alone, to the same file and the same numbers.
   const std::string first_spikes = read(kept);
   const json numbers = result_numbers(out);
@@ -286,11 +361,28 @@ TEST_F(Pipeline, TheCalibratedInputGainTrainsItsOwnExpertsAndAddsTheGainedSad) {
   for (float g : gain) sum += g;
   EXPECT_NEAR(sum / 784.0, 1.0, 1e-5);
   EXPECT_NE(*std::min_element(gain.begin(), gain.end()), *std::max_element(gain.begin(), gain.end()));
-  const json results = json::parse(read(out / "results.json"));
-  EXPECT_EQ(results.at("results")[0].at("method"), "sad");
-  EXPECT_EQ(result_numbers(out).at("results")[0], result_numbers(root_ / "first").at("results")[0]);  // the same input
-  EXPECT_EQ(results.at("results")[1].at("method"), "sad (calibrated input gain)");
-  EXPECT_NE(results.at("results")[2].at("method").get<std::string>().find("calibrated input gain"), std::string::npos);
+  const json results = json::parse(read(out / "results.json")).at("results");
+  EXPECT_EQ(results[0].at("method"), "sad");
+  for (const char* sad : {"sad", "sad + sequence L=2"})  // the same input
+    EXPECT_EQ(entry_named(result_numbers(out).at("results"), sad),
+              entry_named(result_numbers(root_ / "first").at("results"), sad))
+        << sad;
+  // SAD on the gained images, alone and with sequences; every network entry saw the gained input.
+  EXPECT_EQ(kind_of(entry_named(results, "sad (calibrated input gain)")),
+            (EntryKind{"sad", "calibrated-input-gain", false, 1, false}));
+  EXPECT_EQ(kind_of(entry_named(results, "sad (calibrated input gain) + sequence L=2")),
+            (EntryKind{"sad", "calibrated-input-gain", false, 2, false}));
+  std::size_t network_entries = 0;
+  for (const json& entry : results) {
+    if (entry.at("kind") == "sad") continue;
+    ++network_entries;
+    EXPECT_EQ(entry.at("input"), "calibrated-input-gain") << entry.at("method");
+    if (entry.at("kind") == "ensemble") {
+      EXPECT_NE(entry.at("method").get<std::string>().find("calibrated input gain"), std::string::npos)
+          << entry.at("method");
+    }
+  }
+  EXPECT_EQ(network_entries, 5u);  // 3 ensemble, templates, single SNN
   EXPECT_NE(read(out / "experts" / "expert-0002.nsx"), read(root_ / "first" / "experts" / "expert-0002.nsx"));
   EXPECT_NO_THROW(check_results_file(out / "results.json"));
 }
@@ -470,6 +562,247 @@ TEST_F(Pipeline, AGroundTruthFileOfTheWrongShapeIsNamedBeforeTraining) {
     EXPECT_NE(std::string(e.what()).find("111"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(out));  // nothing was written at all
+}
+
+// Two reference traverses (nordland-3season: summer and fall; winter is the query traverse) on
+// the tiny configuration's places, with two sequence lengths.
+std::string two_references_text() {
+  std::string text = config_text();
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) ADD_FAILURE() << "'" << from << "' is not in the configuration";
+    else text.replace(at, from.size(), to);
+  };
+  replace(R"(reference = { folder = "corridor/ref", pattern = "*.jpg" })",
+          R"(reference = [{ folder = "nordland-3season/summer", pattern = "images-*.png" },
+             { folder = "nordland-3season/fall", pattern = "images-*.png" }])");
+  replace(R"(query = { folder = "corridor/query", pattern = "*.jpg" })",
+          R"(query = { folder = "nordland-3season/winter", pattern = "images-*.png" })");
+  replace("sequence_lengths = [2]", "sequence_lengths = [2, 3]");
+  replace("single_snn = true", "single_snn = false");
+  return text;
+}
+
+TEST_F(Pipeline, TwoReferenceTraversesGiveTheSadOfEachAndTheBestOverBoth) {
+  const fs::path out = root_ / "two-references";
+  fs::remove_all(out);
+  std::size_t train_total = 0;
+  VprPipeline(parse_protocol_config(two_references_text(), "toml", "tiny.toml", "/"), out,
+              [&](const std::string& stage, std::size_t, std::size_t total) {
+                if (stage == "train") train_total = total;
+              })
+      .run();
+  EXPECT_EQ(train_total, 40u);  // 2 epochs x 2 reference traverses x 10 places
+  EXPECT_NO_THROW(check_results_file(out / "results.json"));
+  const json results = json::parse(read(out / "results.json")).at("results");
+  const std::string best_name = "sad [best of 2 reference traverses]";
+  EXPECT_EQ(methods_of(results),
+            (std::vector<std::string>{"sad [reference nordland-3season/summer]", "sad [reference nordland-3season/fall]",
+                                      best_name, best_name + " + sequence L=2", best_name + " + sequence L=3",
+                                      "ensemble-snn (hyperactive kept)", "ensemble-snn (regularised)",
+                                      "ensemble-snn (regularised) + sequence L=2",
+                                      "ensemble-snn (regularised) + sequence L=3",
+                                      "ensemble templates (learned weights, no spikes)"}));
+
+  // The test block's images as the pipeline sees them: places 4..9 of the places common to the
+  // three traverses, scored here against each reference traverse.
+  std::vector<Traverse> traverses;
+  for (const char* season : {"summer", "fall", "winter"})
+    traverses.push_back(traverse_from_folder(fs::path(kData) / "nordland-3season" / season, "images-*.png"));
+  traverses = common_places(traverses);
+  std::vector<std::vector<PlaceImage>> images;
+  for (Traverse& traverse : traverses) {
+    ASSERT_GE(traverse.files.size(), 10u);
+    traverse.files = std::vector<fs::path>(traverse.files.begin() + 4, traverse.files.begin() + 10);
+    images.push_back(load_images(traverse, {}, 1));
+  }
+  const Eigen::MatrixXd summer = sad_scores(images[0], images[2], 1), fall = sad_scores(images[1], images[2], 1);
+  const Eigen::MatrixXd best = summer.cwiseMax(fall);
+  // A fixture where the best over both traverses is neither traverse alone.
+  ASSERT_TRUE((best.array() != summer.array()).any());
+  ASSERT_TRUE((best.array() != fall.array()).any());
+  const GroundTruth truth = GroundTruth::index_aligned(6, 6, 1);
+  const auto expect_scored_as = [&](const std::string& method, const Eigen::MatrixXd& scores, int length) {
+    SCOPED_TRACE(method);
+    const json& entry = entry_named(results, method);
+    ASSERT_TRUE(entry.contains("p_at_100r"));
+    EXPECT_EQ(kind_of(entry), (EntryKind{"sad", "plain", false, length, false}));
+    const Evaluation expected = evaluate(length == 1 ? scores : sequence_scores(scores, length), truth);
+    EXPECT_DOUBLE_EQ(entry.at("p_at_100r").get<double>(), expected.p_at_100r);
+    EXPECT_DOUBLE_EQ(entry.at("pr_auc").get<double>(), expected.pr_auc);
+    EXPECT_EQ(entry.at("ties").get<std::size_t>(), expected.ties);
+    // The PR thresholds are the queries' best scores: the scores themselves, not only the ranking.
+    const json& thresholds = entry.at("curves").at("precision_recall").at("threshold");
+    ASSERT_EQ(thresholds.size(), expected.pr_curve.size());
+    for (std::size_t i = 0; i < thresholds.size(); ++i)
+      EXPECT_DOUBLE_EQ(thresholds[i].get<double>(), expected.pr_curve[i].threshold) << i;
+    // A sequence entry names its length once among its tuned parameters; a single one has none.
+    const json& tuned = entry.at("tuned");
+    if (length == 1) {
+      EXPECT_TRUE(tuned.empty()) << tuned;
+    } else {
+      ASSERT_EQ(tuned.size(), 1u) << tuned;
+      EXPECT_EQ(tuned[0].at("name"), "sequence_length");
+      EXPECT_EQ(tuned[0].at("value"), length);
+    }
+  };
+  expect_scored_as("sad [reference nordland-3season/summer]", summer, 1);
+  expect_scored_as("sad [reference nordland-3season/fall]", fall, 1);
+  expect_scored_as(best_name, best, 1);
+  for (const int length : {2, 3}) expect_scored_as(fmt::format("{} + sequence L={}", best_name, length), best, length);
+  // The ensemble's sequence entries: theta_h and their own length, nothing of the other lengths.
+  for (const int length : {2, 3}) {
+    const json& entry = entry_named(results, fmt::format("ensemble-snn (regularised) + sequence L={}", length));
+    EXPECT_EQ(kind_of(entry), (EntryKind{"ensemble", "plain", true, length, false}));
+    ASSERT_EQ(entry.at("tuned").size(), 2u) << entry.at("tuned");
+    EXPECT_EQ(entry.at("tuned")[0].at("name"), "theta_h");
+    EXPECT_EQ(entry.at("tuned")[1].at("value"), length);
+  }
+}
+
+// The tiny configuration with one uniform theta at test, chosen from a grid with theta_h.
+std::string theta_grid_text() {
+  std::string text = config_text();
+  const std::string table = "[regularisation]\n";
+  text.replace(text.find(table), table.size(),
+               "[variants]\ntheta_at_test = \"uniform\"\ntheta_test_mv = 20\n" + table +
+                   "theta_test_grid_mv = [1, 6]\n");
+  return text;
+}
+
+ProtocolConfig theta_grid_config() { return parse_protocol_config(theta_grid_text(), "toml", "tiny.toml", "/"); }
+
+TEST_F(Pipeline, AThetaGridIsCalibratedTogetherWithThetaH) {
+  const fs::path out = root_ / "theta-grid";
+  fs::remove_all(out);
+  const fs::path experts = copy_of_first("theta-grid-source") / "experts";
+  // The uniform theta is a test-time variant: the first run's experts serve it.
+  VprPipeline grid(theta_grid_config(), out, {}, experts);
+  grid.run();
+  const json calibration = json::parse(read(out / "calibration.json"));
+  ASSERT_TRUE(calibration.contains("theta_test_mv")) << calibration.dump();
+  const double chosen = calibration.at("theta_test_mv").get<double>();
+  EXPECT_TRUE(chosen == 1 || chosen == 6) << chosen;
+  // One point per (theta, theta_h), the theta the outer loop.
+  const json& curve = calibration.at("curve");
+  ASSERT_EQ(curve.size(), 6u) << curve.dump();
+  std::size_t i = 0;
+  for (const double theta : {1.0, 6.0})
+    for (const std::uint32_t theta_h : {0u, 2u, 4u}) {
+      EXPECT_EQ(curve[i].at("theta_test_mv").get<double>(), theta) << i;
+      EXPECT_EQ(curve[i].at("theta_h").get<std::uint32_t>(), theta_h) << i;
+      ++i;
+    }
+  // The choice is the best calibration P@100R over both grids, the first of equals.
+  std::size_t first_best = 0;
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (curve[k].at("p_at_100r").get<double>() > curve[first_best].at("p_at_100r").get<double>()) first_best = k;
+  EXPECT_EQ(chosen, curve[first_best].at("theta_test_mv").get<double>());
+  EXPECT_EQ(calibration.at("theta_h"), curve[first_best].at("theta_h"));
+  EXPECT_EQ(calibration.at("p_at_100r"), curve[first_best].at("p_at_100r"));
+  EXPECT_EQ(grid.config().expert.theta_test_mv, chosen);
+  // The calibration block recorded and answered with every theta, the test block answered with
+  // the chosen one (and recorded with it when theta_h needs the record pass); the record stage
+  // left its work to them, so every counts file names its theta.
+  const std::string chosen_text = fmt::format("{:g}", chosen);
+  for (const char* pass : {"record", "query"})
+    for (const char* theta : {"1", "6"})
+      for (int block = 0; block < 2; ++block)
+        EXPECT_TRUE(fs::exists(out / "counts" / fmt::format("{}-theta-{}mv-{:04d}.nsc", pass, theta, block)))
+            << pass << theta << block;
+  const bool test_recorded = calibration.at("theta_h").get<std::uint32_t>() > 0;
+  for (int block = 2; block < 4; ++block) {
+    EXPECT_TRUE(fs::exists(out / "counts" / fmt::format("query-theta-{}mv-{:04d}.nsc", chosen_text, block))) << block;
+    EXPECT_EQ(fs::exists(out / "counts" / fmt::format("record-theta-{}mv-{:04d}.nsc", chosen_text, block)), test_recorded)
+        << block;
+  }
+  std::size_t counts_files = 0;
+  for (const auto& entry : fs::directory_iterator(out / "counts")) {
+    ++counts_files;
+    EXPECT_NE(entry.path().filename().string().find("-theta-"), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(counts_files, 8u + 2u + (test_recorded ? 2u : 0u));
+  // The evaluate stage answered with the chosen theta and says so.
+  EXPECT_NO_THROW(check_results_file(out / "results.json"));
+  const json results = json::parse(read(out / "results.json")).at("results");
+  const json& regularised = regularised_entry(results);
+  EXPECT_NE(regularised.at("method").get<std::string>().find("uniform theta " + chosen_text + " mV"), std::string::npos)
+      << regularised.at("method");
+  bool tuned = false;
+  for (const json& parameter : regularised.at("tuned"))
+    if (parameter.at("name") == "theta_test_mv") {
+      tuned = true;
+      EXPECT_EQ(parameter.at("value").get<double>(), chosen);
+    }
+  EXPECT_TRUE(tuned) << regularised.at("tuned");
+  // test_set() adopts it too, whatever theta_test_mv the configuration holds.
+  VprPipeline fresh(theta_grid_config(), out, {}, experts);
+  EXPECT_EQ(fresh.config().expert.theta_test_mv, 20.0);
+  const VprPipeline::TestSet set = fresh.test_set();
+  EXPECT_EQ(fresh.config().expert.theta_test_mv, chosen);
+  EXPECT_EQ(set.theta_h, calibration.at("theta_h").get<std::uint32_t>());
+}
+
+TEST_F(Pipeline, AThetaGridRefusesACalibrationWithoutOneOfItsThetas) {
+  const fs::path out = root_ / "theta-grid-refused";
+  fs::remove_all(out);
+  const fs::path experts = copy_of_first("theta-grid-refused-source") / "experts";
+  VprPipeline(theta_grid_config(), out, {}, experts).run();
+  const json good = json::parse(read(out / "calibration.json"));
+  const auto expect_refused = [&](const json& calibration, const std::string& shown) {
+    SCOPED_TRACE(calibration.dump());
+    std::ofstream(out / "calibration.json") << calibration.dump();
+    for (const bool test_set : {false, true}) {
+      try {
+        VprPipeline pipeline(theta_grid_config(), out, {}, experts);
+        if (test_set) pipeline.test_set();
+        else pipeline.evaluate();
+        ADD_FAILURE() << "calibration accepted";
+      } catch (const DataError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find((out / "calibration.json").string()), std::string::npos) << message;
+        EXPECT_NE(message.find("field 'theta_test_mv' is " + shown), std::string::npos) << message;
+        EXPECT_NE(message.find("theta_test_grid_mv"), std::string::npos) << message;
+      }
+      EXPECT_FALSE(fs::exists(out / "results.json"));
+    }
+  };
+  json bad = good;
+  bad.erase("theta_test_mv");
+  expect_refused(bad, "missing");
+  bad = good;
+  bad["theta_test_mv"] = 7;  // not in the grid
+  expect_refused(bad, "7");
+  bad["theta_test_mv"] = "6";
+  expect_refused(bad, "\"6\"");
+  std::ofstream(out / "calibration.json") << good.dump();
+  EXPECT_NO_THROW(VprPipeline(theta_grid_config(), out, {}, experts).evaluate());
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+}
+
+TEST_F(Pipeline, RecommendedMarksTheEnsembleEntriesOnly) {
+  const fs::path out = copy_of_first("recommended");
+  std::string text = config_text();
+  text.replace(text.find("single_snn = true"), 17, "single_snn = true\nrecommended = true");
+  const ProtocolConfig config = parse_protocol_config(text, "toml", "tiny.toml", "/");
+  ASSERT_TRUE(config.recommended);
+  VprPipeline(config, out).evaluate();
+  const json results = json::parse(read(out / "results.json")).at("results");
+  std::vector<std::string> recommended;
+  for (const json& entry : results) {
+    EXPECT_EQ(entry.at("recommended").get<bool>(), entry.at("kind") == "ensemble") << entry.at("method");
+    if (entry.at("recommended").get<bool>()) recommended.push_back(entry.at("method").get<std::string>());
+  }
+  EXPECT_EQ(recommended, (std::vector<std::string>{"ensemble-snn (hyperactive kept)", "ensemble-snn (regularised)",
+                                                   "ensemble-snn (regularised) + sequence L=2"}));
+  for (const char* method : {"sad", "sad + sequence L=2", "ensemble templates (learned weights, no spikes)",
+                             "single-snn (one neuron per place)"})
+    EXPECT_FALSE(entry_named(results, method).at("recommended").get<bool>()) << method;
+  // The mark changes nothing else.
+  json marked = result_numbers(out), plain = result_numbers(root_ / "first");
+  for (json* document : {&marked, &plain})
+    for (json& entry : document->at("results")) entry.erase("recommended");
+  EXPECT_EQ(marked, plain);
 }
 
 }  // namespace

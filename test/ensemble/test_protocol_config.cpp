@@ -173,6 +173,64 @@ TEST(ProtocolConfig, ReadsTheUniformTheta) {
   EXPECT_EQ(c.expert.theta_test_mv, 39.5);
 }
 
+TEST(ProtocolConfig, ReadsTheRecommendedMethodsVariants) {
+  const ProtocolConfig c = parse(
+      edited(edited(edited(kFull, "theta_at_test = \"mean\"",
+                           "theta_at_test = \"uniform\"\ntheta_test_mv = 30\ninput_coding = \"on-off\"\n"
+                           "weights_at_test = \"standardised\""),
+                    "theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [20, 30, 45]"),
+             "templates = false", "templates = false\nrecommended = true"));
+  EXPECT_EQ(c.expert.input_coding, InputCoding::OnOff);
+  EXPECT_EQ(c.expert.inputs, 1568u);  // an on and an off input per pixel
+  EXPECT_EQ(c.expert.weights_at_test, WeightsAtTest::Standardised);
+  EXPECT_EQ(c.theta_test_grid_mv, (std::vector<int>{20, 30, 45}));
+  EXPECT_TRUE(c.recommended);
+  // The defaults: the reference's.
+  const ProtocolConfig reference = parse(kFull);
+  EXPECT_EQ(reference.expert.input_coding, InputCoding::Intensity);
+  EXPECT_EQ(reference.expert.inputs, 784u);
+  EXPECT_EQ(reference.expert.weights_at_test, WeightsAtTest::Learned);
+  EXPECT_TRUE(reference.theta_test_grid_mv.empty());
+  EXPECT_FALSE(reference.recommended);
+  // The same in JSON.
+  const ProtocolConfig json = parse(R"({"protocol": "p", "data": {"root": "d", "reference": {"folder": "r"},
+      "query": {"folder": "q"}}, "places": {"calibration": [0, 5], "test": [5, 10]},
+      "variants": {"theta_at_test": "uniform", "theta_test_mv": 30, "input_coding": "on-off"},
+      "regularisation": {"theta_test_grid_mv": [25]}, "evaluation": {"recommended": true}})",
+                                    "json");
+  EXPECT_EQ(json.expert.inputs, 1568u);
+  EXPECT_EQ(json.theta_test_grid_mv, (std::vector<int>{25}));
+  EXPECT_TRUE(json.recommended);
+}
+
+TEST(ProtocolConfig, AThetaTestGridNeedsTheUniformThetaAndAValue) {
+  // Without theta_at_test = "uniform" (here "mean") the grid is refused, naming the field.
+  const std::string without_uniform =
+      error_of(edited(kFull, "theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [30, 40]"));
+  EXPECT_CONTAINS(without_uniform, "cfg.toml");
+  EXPECT_CONTAINS(without_uniform, "'regularisation.theta_test_grid_mv'");
+  EXPECT_CONTAINS(without_uniform, "variants.theta_at_test = \"uniform\"");
+  // The learned theta (no [variants] theta_at_test at all) too.
+  const std::string learned = error_of(edited(edited(kFull, "theta_at_test = \"mean\"", ""), "theta_h_grid = [0, 3, 9]",
+                                              "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [30]"));
+  EXPECT_CONTAINS(learned, "'regularisation.theta_test_grid_mv'");
+  // An empty grid, with the uniform theta and without it.
+  for (const char* theta : {"theta_at_test = \"uniform\"\ntheta_test_mv = 30", "theta_at_test = \"mean\""}) {
+    const std::string empty = error_of(edited(edited(kFull, "theta_at_test = \"mean\"", theta), "theta_h_grid = [0, 3, 9]",
+                                              "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = []"));
+    EXPECT_CONTAINS(empty, "cfg.toml");
+    EXPECT_CONTAINS(empty, "'regularisation.theta_test_grid_mv'");
+    EXPECT_CONTAINS(empty, "is empty, expected at least one value");
+  }
+}
+
+TEST(ProtocolConfig, AnUnknownInputCodingIsNamedWithItsChoices) {
+  const std::string message = error_of(edited(kFull, "theta_at_test = \"mean\"", "input_coding = \"retina\""));
+  EXPECT_CONTAINS(message, "cfg.toml");
+  EXPECT_CONTAINS(message, "'variants.input_coding'");
+  EXPECT_CONTAINS(message, "is 'retina', expected 'intensity' (reference) or 'on-off'");
+}
+
 TEST(ProtocolConfig, ReadsTheInputGainRule) {
   const ProtocolConfig c = parse(edited(kFull, "theta_at_test = \"mean\"", "input_gain = \"calibrated\""));
   EXPECT_EQ(c.expert.input_gain_rule, InputGain::Calibrated);
@@ -462,6 +520,19 @@ INSTANTIATE_TEST_SUITE_P(
                 "holds -3, expected integers in [0, "},
         Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = []", "regularisation.theta_h_grid",
                 "is empty, expected at least one value"},
+        Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [30, 40]",
+                "regularisation.theta_test_grid_mv", "is only used with variants.theta_at_test = \"uniform\""},
+        Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [30, 1001]",
+                "regularisation.theta_test_grid_mv", "holds 1001, expected integers in [1, 1000]"},
+        Mistake{"theta_h_grid = [0, 3, 9]", "theta_h_grid = [0, 3, 9]\ntheta_test_grid_mv = [30.5]",
+                "regularisation.theta_test_grid_mv", "holds 30.5, expected integers"},
+        Mistake{"theta_at_test = \"mean\"", "weights_at_test = \"normalised\"", "variants.weights_at_test",
+                "is 'normalised', expected 'learned' (reference) or 'standardised'"},
+        Mistake{"theta_at_test = \"mean\"", "input_coding = \"on_off\"", "variants.input_coding",
+                "is 'on_off', expected 'intensity' (reference) or 'on-off'"},
+        Mistake{"theta_at_test = \"mean\"", "input_coding = 2", "variants.input_coding", "is 2, expected a string"},
+        Mistake{"templates = false", "templates = false\nrecommended = \"yes\"", "evaluation.recommended",
+                "expected true or false"},
         Mistake{"fusion = \"inverse-activity\"", "fusion = \"max\"", "regularisation.fusion",
                 "is 'max', expected 'mean-count' (reference), 'inverse-activity', 'per-expert-normalised' or 'first-spike'"},
         Mistake{"fusion = \"inverse-activity\"", "theta_h_transfer = \"scaled\"", "regularisation.theta_h_transfer",

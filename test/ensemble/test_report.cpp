@@ -204,6 +204,101 @@ TEST_F(Report, CsvHasOneRowPerMethodAndAlignedColumns) {
   EXPECT_EQ(rows[2][column("seconds_preprocess")], "0.25");
 }
 
+// What an entry is, for the programs that read the files: kind, input, regularised,
+// sequence_length and recommended, as given, in results.json and results.csv alike.
+std::vector<MethodResult> described_results() {
+  std::vector<MethodResult> results = example_results();
+  results[0].kind = "ensemble";
+  results[0].input = "calibrated-input-gain";
+  results[0].regularised = true;
+  results[0].sequence_length = 4;
+  results[0].recommended = true;
+  results[1].kind = "sad";
+  results[1].input = "plain";
+  results[1].regularised = false;
+  results[1].sequence_length = 1;
+  results[1].recommended = false;
+  MethodResult templates = example_results()[1];
+  templates.method = "ensemble templates";
+  templates.kind = "templates";
+  templates.input = "on, off";  // needs CSV quoting
+  templates.sequence_length = 10;
+  results.push_back(templates);
+  return results;
+}
+
+TEST(MethodResultDefaults, AreASingleQueryOfThePlainEnsemble) {
+  const MethodResult result;
+  EXPECT_EQ(result.kind, "ensemble");
+  EXPECT_EQ(result.input, "plain");
+  EXPECT_FALSE(result.regularised);
+  EXPECT_EQ(result.sequence_length, 1);
+  EXPECT_FALSE(result.recommended);
+}
+
+TEST_F(Report, ResultsJsonCarriesWhatEachEntryIs) {
+  write_report(folder_, described_results());
+  const auto document = nlohmann::ordered_json::parse(read_text(folder_ / "results.json"));  // in the file's order
+  const auto& results = document.at("results");
+  ASSERT_EQ(results.size(), 3u);
+  EXPECT_EQ(results[0].at("kind"), "ensemble");
+  EXPECT_EQ(results[0].at("input"), "calibrated-input-gain");
+  EXPECT_EQ(results[0].at("regularised"), true);
+  EXPECT_EQ(results[0].at("sequence_length"), 4);
+  EXPECT_EQ(results[0].at("recommended"), true);
+  EXPECT_EQ(results[1].at("kind"), "sad");
+  EXPECT_EQ(results[1].at("input"), "plain");
+  EXPECT_EQ(results[1].at("regularised"), false);
+  EXPECT_EQ(results[1].at("sequence_length"), 1);
+  EXPECT_EQ(results[1].at("recommended"), false);
+  EXPECT_EQ(results[2].at("kind"), "templates");
+  EXPECT_EQ(results[2].at("input"), "on, off");
+  EXPECT_EQ(results[2].at("sequence_length"), 10);
+  // Booleans and an integer, not strings.
+  EXPECT_TRUE(results[0].at("regularised").is_boolean());
+  EXPECT_TRUE(results[0].at("recommended").is_boolean());
+  EXPECT_TRUE(results[0].at("sequence_length").is_number_integer());
+  // They follow the method, before the numbers.
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : results[0].items()) keys.push_back(key);
+  ASSERT_GE(keys.size(), 8u);
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + 8),
+            (std::vector<std::string>{"protocol", "method", "kind", "input", "regularised", "sequence_length",
+                                      "recommended", "ground_truth"}));
+}
+
+TEST_F(Report, ResultsCsvCarriesWhatEachEntryIs) {
+  write_report(folder_, described_results());
+  std::istringstream csv(read_text(folder_ / "results.csv"));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(csv_fields(line));
+  ASSERT_EQ(rows.size(), 4u);
+  const auto& header = rows[0];
+  for (const auto& row : rows) EXPECT_EQ(row.size(), header.size());
+  EXPECT_EQ(std::vector<std::string>(header.begin(), header.begin() + 7),
+            (std::vector<std::string>{"protocol", "method", "kind", "input", "regularised", "sequence_length",
+                                      "recommended"}));
+  const auto column = [&](const std::string& name) {
+    const auto found = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(found, header.end()) << name;
+    return static_cast<std::size_t>(found - header.begin());
+  };
+  const std::vector<std::vector<std::string>> expected{{"ensemble", "calibrated-input-gain", "true", "4", "true"},
+                                                       {"sad", "plain", "false", "1", "false"},
+                                                       {"templates", "on, off", "false", "10", "false"}};
+  for (std::size_t r = 0; r < expected.size(); ++r) {
+    SCOPED_TRACE(r);
+    const auto& row = rows[r + 1];
+    EXPECT_EQ(row[column("kind")], expected[r][0]);
+    EXPECT_EQ(row[column("input")], expected[r][1]);
+    EXPECT_EQ(row[column("regularised")], expected[r][2]);
+    EXPECT_EQ(row[column("sequence_length")], expected[r][3]);
+    EXPECT_EQ(row[column("recommended")], expected[r][4]);
+  }
+  EXPECT_EQ(rows[3][column("method")], "ensemble templates");
+  EXPECT_DOUBLE_EQ(std::stod(rows[1][column("p_at_100r")]), 0.4);  // the numbers stay in their columns
+}
+
 TEST_F(Report, PicturesDecodeAndSvgHasOnePolylinePerMethod) {
   const std::vector<MethodResult> results = example_results();
   write_report(folder_, results);

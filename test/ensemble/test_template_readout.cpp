@@ -73,6 +73,28 @@ TEST(TemplateReadout, TheSameScoresForAnyNumberOfThreads) {
   EXPECT_EQ(template_scores(two_experts(), queries, 10, 4, 1), template_scores(two_experts(), queries, 10, 4, 2));
 }
 
+TEST(TemplateReadout, InputVectorsScoreAsTheImagesTheyComeFrom) {
+  // The queries' input vectors (here rates pixel / 4, as the experts see them) give the images'
+  // scores: the correlation ignores scale and offset.
+  std::vector<PlaceImage> queries;
+  for (int q = 0; q < 5; ++q) queries.push_back(image_of(q % 2 ? kLeft : kTop, float(30 + 20 * q), float(q)));
+  Eigen::MatrixXf rates(kPixels, Eigen::Index(queries.size()));
+  for (std::size_t q = 0; q < queries.size(); ++q)
+    for (Eigen::Index i = 0; i < kPixels; ++i) rates(i, Eigen::Index(q)) = float(queries[q][std::size_t(i)]) / 4.f;
+  const Eigen::MatrixXd from_images = template_scores(two_experts(), queries, 10, 4, 1);
+  const Eigen::MatrixXd from_inputs = template_scores_of_inputs(two_experts(), rates, 10, 4, 1);
+  ASSERT_EQ(from_inputs.rows(), 5);
+  ASSERT_EQ(from_inputs.cols(), 4);
+  EXPECT_TRUE(from_inputs.isApprox(from_images, 1e-6)) << from_inputs << "\n" << from_images;
+  // Inputs of another length than the experts' are refused, both lengths named.
+  try {
+    template_scores_of_inputs(two_experts(), Eigen::MatrixXf::Ones(2 * kPixels, 1), 10, 4, 1);
+    FAIL() << "expected a ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("expert 0 has 784 inputs, the queries 1568"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TemplateReadout, RefusesAnExpertOutsideTheScoredPlaces) {
   const std::vector<PlaceImage> queries{image_of(kTop, 100, 0)};
   try {

@@ -5,6 +5,10 @@
 // reference (the same trained experts serve them all).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
 #include "neuroshard/ensemble/responses.hpp"
 
 namespace neuroshard::ensemble {
@@ -85,6 +89,123 @@ TEST(TestTimeModel, EveryVariantHasItsOwnHashButTheTrainingHashOfTheReference) {
   stray.theta_test_mv = 39.0;
   EXPECT_EQ(stray.hash(), reference.hash());
   EXPECT_EQ(to_string(ThetaAtTest::Uniform), "uniform");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Standardised weights: w'_j = max((w_j - mean) / |w_j - mean| + 3 / sqrt(n), 0) x total / (n x 3 / sqrt(n)).
+
+constexpr Eigen::Index kInputs = 16;
+
+ExpertConfig standardising(std::size_t neurons) {
+  ExpertConfig config;
+  config.inputs = kInputs;
+  config.excitatory = neurons;
+  config.normalisation_total = 78.0;
+  config.weights_at_test = WeightsAtTest::Standardised;
+  return config;
+}
+
+ExpertModel with_weights(const Eigen::MatrixXf& weights) {
+  ExpertModel model;
+  model.weights = weights;
+  model.delays_ms = Eigen::MatrixXf::Zero(weights.rows(), weights.cols());
+  model.theta_mv.assign(std::size_t(weights.cols()), 30.0f);
+  model.assignment.assign(std::size_t(weights.cols()), 0);
+  model.places = 1;
+  return model;
+}
+
+// Weights spread moderately around their mean: no standardised weight falls below zero.
+Eigen::VectorXf moderate(int variant) {
+  Eigen::VectorXf w(kInputs);
+  for (Eigen::Index i = 0; i < kInputs; ++i)
+    w(i) = float(1.0 + 0.4 * std::sin(0.7 * double(i) * (variant + 1) + variant) + 0.1 * double((i * (variant + 3)) % 5));
+  return w;
+}
+
+double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::VectorXd ca = a.array() - a.mean(), cb = b.array() - b.mean();
+  return ca.dot(cb) / (ca.norm() * cb.norm());
+}
+
+std::vector<std::size_t> ranking(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] > values[b]; });
+  return order;
+}
+
+TEST(TestTimeModel, StandardisedWeightsSumToTheTotalWhenNothingIsCut) {
+  Eigen::MatrixXf weights(kInputs, 3);
+  for (int j = 0; j < 3; ++j) weights.col(j) = moderate(j);
+  const ExpertModel model = with_weights(weights);
+  const ExpertModel answering = test_time_model(standardising(3), model);
+  ASSERT_EQ(answering.weights.rows(), kInputs);
+  ASSERT_EQ(answering.weights.cols(), 3);
+  const double offset = 3.0 / std::sqrt(double(kInputs)), scale = 78.0 / (double(kInputs) * offset);
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    EXPECT_GT(answering.weights.col(j).minCoeff(), 0.f);  // nothing cut
+    EXPECT_NEAR(answering.weights.col(j).cast<double>().sum(), 78.0, 1e-4);
+    // By hand: centred, unit length, lifted by the offset, scaled.
+    const Eigen::VectorXd w = weights.col(j).cast<double>();
+    const Eigen::VectorXd centred = w.array() - w.mean();
+    const Eigen::VectorXd expected = (centred / centred.norm()).array() * scale + offset * scale;
+    for (Eigen::Index i = 0; i < kInputs; ++i) EXPECT_NEAR(answering.weights(i, j), expected(i), 1e-5) << i;
+  }
+  EXPECT_EQ(answering.theta_mv, model.theta_mv);
+  EXPECT_EQ(model.weights, weights);  // the trained expert is untouched
+}
+
+TEST(TestTimeModel, StandardisedWeightsCutNegativesAndIgnoreOffsetAndScale) {
+  Eigen::MatrixXf weights(kInputs, 4);
+  weights.col(0) = moderate(0);
+  weights.col(1) = moderate(0) * 3.5f + Eigen::VectorXf::Constant(kInputs, 2.0f);  // same shape, other offset and scale
+  // One input far below the others: its centred, unit-length weight is -0.97, below -3/sqrt(16).
+  weights.col(2) = Eigen::VectorXf::Ones(kInputs);
+  weights(5, 2) = 0.f;
+  weights.col(3) = Eigen::VectorXf::Constant(kInputs, 0.7f);  // no shape at all: the offset alone
+  const ExpertModel answering = test_time_model(standardising(4), with_weights(weights));
+  EXPECT_GE(answering.weights.minCoeff(), 0.f);  // every column non-negative
+  for (Eigen::Index i = 0; i < kInputs; ++i) EXPECT_NEAR(answering.weights(i, 1), answering.weights(i, 0), 1e-4) << i;
+  EXPECT_EQ(answering.weights(5, 2), 0.f);
+  for (Eigen::Index i = 0; i < kInputs; ++i) {
+    if (i == 5) continue;
+    EXPECT_GT(answering.weights(i, 2), 0.f) << i;
+  }
+  EXPECT_GT(answering.weights.col(2).cast<double>().sum(), 78.0);  // what was cut no longer offsets the rest
+  for (Eigen::Index i = 0; i < kInputs; ++i) EXPECT_NEAR(answering.weights(i, 3), 78.0 / kInputs, 1e-5) << i;
+}
+
+TEST(TestTimeModel, StandardisedDrivesRankNeuronsAsTheCorrelationOfWeightsAndInput) {
+  // Five neurons; neuron 4 has large, evenly spread weights with a faint pattern, which wins the
+  // learned drive w.x without fitting the input best.
+  constexpr int kNeurons = 5;
+  Eigen::MatrixXf weights(kInputs, kNeurons);
+  for (int j = 0; j < 4; ++j) weights.col(j) = moderate(j);
+  weights.col(4) = Eigen::VectorXf::Constant(kInputs, 3.0f) + 0.05f * moderate(6);
+  Eigen::VectorXd input(kInputs);
+  for (Eigen::Index i = 0; i < kInputs; ++i) input(i) = 20.0 + 15.0 * std::sin(0.7 * double(i) + 0.3) + double(i % 3);
+  const ExpertModel answering = test_time_model(standardising(kNeurons), with_weights(weights));
+  ASSERT_GT(answering.weights.minCoeff(), 0.f);  // nothing cut
+  std::vector<double> learned, standardised, correlation;
+  for (Eigen::Index j = 0; j < kNeurons; ++j) {
+    learned.push_back(weights.col(j).cast<double>().dot(input));
+    standardised.push_back(answering.weights.col(j).cast<double>().dot(input));
+    correlation.push_back(pearson(weights.col(j).cast<double>(), input));
+  }
+  EXPECT_EQ(ranking(standardised), ranking(correlation));
+  EXPECT_NE(ranking(learned), ranking(correlation));  // the learned weights rank otherwise
+}
+
+TEST(TestTimeModel, StandardisedWeightsHaveTheirOwnHashButTheTrainingHashOfTheReference) {
+  const ExpertConfig reference = two_by_two();
+  ExpertConfig standardised = reference;
+  standardised.weights_at_test = WeightsAtTest::Standardised;
+  EXPECT_EQ(standardised.training_hash(), reference.training_hash());
+  EXPECT_NE(standardised.hash(), reference.hash());
+  EXPECT_NE(standardised.describe().find("weights_at_test=standardised"), std::string::npos);
+  EXPECT_EQ(reference.describe().find("weights_at_test"), std::string::npos);
 }
 
 }  // namespace
