@@ -153,16 +153,18 @@ std::vector<float> ExpertNetwork::theta_mv() const {
 void ExpertNetwork::hold_thresholds(const std::vector<bool>& may_fire) {
   release_thresholds();
   constexpr double kOutOfReach = 1e4;  // mV above any membrane potential the model reaches
+  auto& state = exc_->state();
   for (Index j = 0; j < config_.excitatory; ++j) {
     if (may_fire[j]) continue;
-    held_theta_.emplace_back(j, exc_->state().theta(j));
-    exc_->state().set_theta(j, held_theta_.back().second + kOutOfReach);
+    held_theta_.emplace_back(j, state.theta_scaled[j]);
+    state.set_theta(j, state.theta(j) + kOutOfReach);
   }
 }
 
 void ExpertNetwork::release_thresholds() {
-  // A held neuron cannot fire, so its theta only decayed while held: it gets back the value it had.
-  for (const auto& [j, theta] : held_theta_) exc_->state().set_theta(j, theta);
+  // Theta decays through one factor common to every neuron (theta_gain), and a held neuron cannot
+  // fire: its stored value is what it would hold now had it never been held.
+  for (const auto& [j, scaled] : held_theta_) exc_->state().theta_scaled[j] = scaled;
   held_theta_.clear();
 }
 

@@ -89,7 +89,7 @@ class ExpertNetwork {
   Population<models::LifCondAdaptive>* exc_;
   Population<models::LifCond>* inh_;
   MatrixProjection<models::TraceStdp>* plastic_ = nullptr;  // exact mode
-  std::vector<std::pair<Index, double>> held_theta_;  // neurons held by hold_thresholds, and their theta
+  std::vector<std::pair<Index, float>> held_theta_;  // neurons held by hold_thresholds, their stored theta
   models::LifCondAdaptive::State settled_exc_;              // mean-drive mode: where each presentation starts
   models::LifCond::State settled_inh_;
   SpikeCountMonitor* counts_;
