@@ -845,16 +845,24 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
   for (std::size_t i = 0; i < set.experts.size(); ++i) answers.push_back({&set.experts[i], &query_counts[i], set.activity[i]});
   const std::size_t n = config_.test.size();
   const FusedScores fused = fuse(answers, config_.test.first, n, set.theta_h, config_.fusion, n);
+  std::vector<TunedParameter> tuned{{"theta_h", set.theta_h, "calibration.json"}};
+  if (!config_.theta_test_grid_mv.empty()) tuned.push_back({"theta_test_mv", config_.expert.theta_test_mv, "calibration.json"});
   // The truth of the evaluate stage, so that scores of other answers compare with its results.
   return {config_.protocol,
           method,
           truth_description(config_.tolerance),
           ensemble::evaluate(fused.scores, block_truth(data_->truth_file, config_.test, config_.tolerance),
                              fused.silent),
-          {{"theta_h", set.theta_h, "calibration.json"}},
+          tuned,
           config_.seed,
           {},
-          NEUROSHARD_VERSION};
+          NEUROSHARD_VERSION,
+          "ensemble",
+          config_.expert.input_gain.empty() ? "plain"
+                                            : fmt::format("{}-input-gain", to_string(config_.expert.input_gain_rule)),
+          set.theta_h > 0,
+          1,
+          config_.recommended};
 }
 
 void VprPipeline::run() {

@@ -8,6 +8,20 @@ list(REMOVE_ITEM TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.cpp)
 neuroshard_test(tools_tests SOURCES ${TESTS} LIBS neuroshard::ensemble WHOLE_SUITES HwCommand)
 target_compile_definitions(tools_tests PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>")
 add_dependencies(tools_tests neuroshard)
+# Recognition accuracy on real data (ctest label "slow"): whole protocol runs, one test each.
+add_executable(tools_accuracy_tests accuracy_bands.cpp)
+target_link_libraries(tools_accuracy_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(tools_accuracy_tests PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>"
+                           NEUROSHARD_SHARED_DATA="${NEUROSHARD_SHARED_DATA}" NEUROSHARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           NEUROSHARD_ACCURACY_WORK="${CMAKE_CURRENT_BINARY_DIR}/accuracy-work")
+add_dependencies(tools_accuracy_tests neuroshard)
+foreach(test CorridorFaithful CorridorRecommended NordlandMiniFaithful NordlandMiniRecommended NordlandThreeSeasonFaithful
+             NordlandThreeSeasonRecommended)
+  add_test(NAME accuracy.${test} COMMAND tools_accuracy_tests --gtest_filter=Accuracy.${test})
+  set_tests_properties(accuracy.${test} PROPERTIES LABELS slow TIMEOUT 1200 PROCESSORS 2
+                       FAIL_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+endforeach()
+
 # Runs of several processes started by the MPI launcher (ctest label "mpi"): one reference run
 # of a single process, then runs of several processes compared with it.
 if(NEUROSHARD_MPI AND MPIEXEC_EXECUTABLE)
