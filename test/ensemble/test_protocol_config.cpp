@@ -693,5 +693,28 @@ TEST(ShippedConfigs, AllLoad) {
   EXPECT_GE(loaded, 15u);
 }
 
+// configs/recommended/: one file per protocol, the same method in each (only the protocol, the
+// seed, the data, the places and the ground truth differ), marked as the recommended method.
+TEST(ShippedConfigs, RecommendedConfigsShareOneMethod) {
+  std::vector<ProtocolConfig> configs;
+  for (const auto& entry : fs::directory_iterator(kConfigs / "recommended"))
+    if (entry.path().extension() == ".toml") configs.push_back(load_protocol_config(entry.path()));
+  ASSERT_GE(configs.size(), 5u);
+  for (const ProtocolConfig& c : configs) {
+    SCOPED_TRACE(c.file.string());
+    EXPECT_TRUE(c.recommended);
+    EXPECT_EQ(c.expert.hash(), configs.front().expert.hash());
+    EXPECT_EQ(c.theta_h_grid, configs.front().theta_h_grid);
+    EXPECT_EQ(c.theta_test_grid_mv, configs.front().theta_test_grid_mv);
+    EXPECT_FALSE(c.theta_test_grid_mv.empty()) << "the uniform theta is chosen by the calibrate stage";
+    EXPECT_EQ(c.fusion, configs.front().fusion);
+    EXPECT_EQ(c.theta_h_transfer, configs.front().theta_h_transfer);
+    EXPECT_EQ(c.sequence_lengths, configs.front().sequence_lengths);
+    EXPECT_EQ(c.sad, configs.front().sad);
+    EXPECT_EQ(c.templates, configs.front().templates);
+    EXPECT_EQ(c.single_snn, configs.front().single_snn);
+  }
+}
+
 }  // namespace
 }  // namespace neuroshard::ensemble

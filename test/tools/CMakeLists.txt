@@ -8,7 +8,9 @@ list(REMOVE_ITEM TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.cpp)
 neuroshard_test(tools_tests SOURCES ${TESTS} LIBS neuroshard::ensemble WHOLE_SUITES HwCommand)
 target_compile_definitions(tools_tests PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>")
 add_dependencies(tools_tests neuroshard)
-# Recognition accuracy on real data (ctest label "slow"): whole protocol runs, one test each.
+# Recognition accuracy on real data (ctest label "slow"): whole protocol runs, one test each, in
+# optimised builds only (under the sanitizers a whole run takes too long).
+if(NOT NEUROSHARD_SANITIZE)
 add_executable(tools_accuracy_tests accuracy_bands.cpp)
 target_link_libraries(tools_accuracy_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(tools_accuracy_tests PRIVATE NEUROSHARD_PROGRAM="$<TARGET_FILE:neuroshard>"
@@ -21,6 +23,7 @@ foreach(test CorridorFaithful CorridorRecommended NordlandMiniFaithful NordlandM
   set_tests_properties(accuracy.${test} PROPERTIES LABELS slow TIMEOUT 1200 PROCESSORS 2
                        FAIL_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
 endforeach()
+endif()
 
 # Runs of several processes started by the MPI launcher (ctest label "mpi"): one reference run
 # of a single process, then runs of several processes compared with it.
