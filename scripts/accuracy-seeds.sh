@@ -21,14 +21,18 @@ for config in configs/corridor.toml configs/recommended/corridor.toml configs/de
     sed "s/^seed = .*/seed = ${seed}/" "${repo}/${config}" > "${copy}"
     data=()
     [[ ${config} == *default.toml || ${config} == *nordland-mini.toml ]] || data=(--data-root "${shared}")
-    "${program}" vpr run --config "${copy}" --out "${out}/${name}" --threads 2 --no-progress "${data[@]}" > "${out}/${name}.log" 2>&1
+    # A finished run is kept (run the script again to complete an interrupted one).
+    [[ -f ${out}/${name}/results.json ]] ||
+      "${program}" vpr run --config "${copy}" --out "${out}/${name}" --threads 2 --no-progress "${data[@]}" > "${out}/${name}.log" 2>&1
     rm -f "${copy}"
     python3 - "${out}/${name}/results.json" "${config}" "${seed}" <<'PY'
 import json, sys
 results = json.load(open(sys.argv[1]))["results"]
 def p(kind, regularised):
     for e in results:
-        if e["kind"] == kind and e["regularised"] == regularised and e["sequence_length"] == 1 and e["input"] == ("plain" if kind == "sad" else e["input"]) and "[" not in e["method"]:
+        name = e["method"]
+        if (e["kind"] == kind and e["regularised"] == regularised and e["sequence_length"] == 1
+                and (kind != "sad" or e["input"] == "plain") and "[tolerance" not in name and "[reference" not in name):
             return 100 * e["p_at_100r"]
 print(results[0]["protocol"], sys.argv[2], "seed", sys.argv[3], "SAD %.1f" % p("sad", False), "ensemble %.1f" % p("ensemble", True))
 PY
