@@ -92,8 +92,11 @@ void run_main_job(const ensemble::Communicator& world, const VprOptions& options
   for (const auto& r : faithful)
     if (shown(r) && r.kind != "templates") rows.push_back(r);
   for (auto r : best)
-    if (shown(r) && (r.kind == "ensemble" || r.input != "plain")) {
-      if (r.kind == "ensemble") r.method = "[recommended] " + r.method;
+    if (shown(r) && (r.kind == "ensemble" || (r.kind == "sad" && r.input != "plain"))) {
+      // The recommended method's full name (every variant it uses) is in its results.json.
+      if (r.kind == "ensemble")
+        r.method = fmt::format("recommended ensemble-snn ({}){}", r.regularised ? "regularised" : "hyperactive kept",
+                               r.sequence_length > 1 ? fmt::format(" + sequence L={}", r.sequence_length) : "");
       rows.push_back(std::move(r));
     }
   std::cout << ensemble::comparison_table(rows);

@@ -20,7 +20,8 @@ std::string to_bytes(const Columns& c) {
   const std::uint64_t header[] = {static_cast<std::uint64_t>(c.values.rows()), static_cast<std::uint64_t>(c.values.cols()),
                                   c.first_place};
   std::string out(reinterpret_cast<const char*>(header), sizeof(header));
-  out.append(reinterpret_cast<const char*>(c.values.data()), static_cast<std::size_t>(c.values.size()) * sizeof(double));
+  if (c.values.size() > 0)
+    out.append(reinterpret_cast<const char*>(c.values.data()), static_cast<std::size_t>(c.values.size()) * sizeof(double));
   return out;
 }
 
@@ -33,7 +34,8 @@ Columns columns_from_bytes(const std::string& bytes, Eigen::Index queries) {
   if (header[0] != static_cast<std::uint64_t>(queries) || bytes.size() != sizeof(header) + values * sizeof(double))
     fail_parameter("score columns: {} bytes do not hold {} x {} scores", bytes.size(), queries, header[1]);
   Columns c{header[2], Eigen::MatrixXd(queries, static_cast<Eigen::Index>(header[1]))};
-  std::memcpy(c.values.data(), bytes.data() + sizeof(header), values * sizeof(double));
+  if (values > 0)  // an empty matrix has no storage to copy into
+    std::memcpy(c.values.data(), bytes.data() + sizeof(header), values * sizeof(double));
   return c;
 }
 
