@@ -9,20 +9,12 @@
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/responses.hpp"
 #include "neuroshard/ensemble/training.hpp"
+#include "../support/two_places.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
 
-// Two clearly different places: bright left half, bright right half.
-std::vector<PlaceImage> two_places() {
-  std::vector<PlaceImage> images(2, PlaceImage{});
-  for (int r = 0; r < kPlaceSide; ++r)
-    for (int c = 0; c < kPlaceSide; ++c) {
-      images[0][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 255 : 0;
-      images[1][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 0 : 255;
-    }
-  return images;
-}
+std::vector<PlaceImage> two_places() { return test_support::bright_half_images(); }
 
 ExpertConfig small_config(QueryMode mode) {
   ExpertConfig config;

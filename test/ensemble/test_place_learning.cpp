@@ -9,19 +9,10 @@
 #include "neuroshard/ensemble/fusion.hpp"
 #include "neuroshard/ensemble/responses.hpp"
 #include "neuroshard/ensemble/training.hpp"
+#include "../support/two_places.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
-
-std::vector<PlaceImage> halves() {
-  std::vector<PlaceImage> images(2, PlaceImage{});
-  for (int r = 0; r < kPlaceSide; ++r)
-    for (int c = 0; c < kPlaceSide; ++c) {
-      images[0][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 255 : 0;
-      images[1][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 0 : 255;
-    }
-  return images;
-}
 
 ExpertConfig config_for(TrainingRule rule) {
   ExpertConfig config;
@@ -37,7 +28,7 @@ class PlaceLearning : public ::testing::TestWithParam<TrainingRule> {};
 
 TEST_P(PlaceLearning, TwoDifferentImagesGetDifferentNeuronsAndAreToldApart) {
   const ExpertConfig config = config_for(GetParam());
-  const std::vector<PlaceImage> images = halves();
+  const std::vector<PlaceImage> images = test_support::bright_half_images();
   const ExpertModel model =
       train_expert(config, initial_expert(config, 5, 0, 0, 2), PlaceImages{std::span<const PlaceImage>(images)});
   std::set<std::int32_t> places_with_neurons;
@@ -87,7 +78,7 @@ INSTANTIATE_TEST_SUITE_P(Rules, PlaceLearning,
 
 TEST(PlaceLabelledTraining, EveryNeuronBelongsToItsPlaceAndOnlyItsPlaceMadeItFire) {
   ExpertConfig config = config_for(TrainingRule::PlaceLabelled);
-  const std::vector<PlaceImage> images = halves();
+  const std::vector<PlaceImage> images = test_support::bright_half_images();
   const ExpertModel initial = initial_expert(config, 5, 0, 0, 2);
   const ExpertModel model = train_expert(config, initial, PlaceImages{std::span<const PlaceImage>(images)});
   for (std::size_t e = 0; e < config.excitatory; ++e) EXPECT_EQ(model.assignment[e], std::int32_t(e % 2)) << e;

@@ -9,6 +9,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/expert.hpp"
+#include "../support/two_places.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -30,12 +31,7 @@ TEST(AssignNeurons, NoPlacesOrNoSpikesLeaveEveryNeuronUnassigned) {
 
 // Two clearly different places: bright left half, bright right half.
 PlaceImages two_places(std::vector<PlaceImage>& storage) {
-  storage.assign(2, PlaceImage{});
-  for (int r = 0; r < kPlaceSide; ++r)
-    for (int c = 0; c < kPlaceSide; ++c) {
-      storage[0][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 255 : 0;
-      storage[1][static_cast<std::size_t>(r * kPlaceSide + c)] = c < kPlaceSide / 2 ? 0 : 255;
-    }
+  storage = test_support::bright_half_images();
   return {std::span<const PlaceImage>(storage)};
 }
 
