@@ -136,6 +136,11 @@ std::size_t own_place_recall(const ExpertModel& model, const SpikeCounts& querie
   return static_cast<std::size_t>(e.p_at_100r * static_cast<double>(model.places) + 0.5);
 }
 
+// The `input` of a result entry: "plain", or the transformation the images went through.
+std::string input_name(const ExpertConfig& c) {
+  return c.input_gain.empty() ? "plain" : fmt::format("{}-input-gain", to_string(c.input_gain_rule));
+}
+
 // The non-default variants of a configuration, for method names ("" for the reference).
 std::string variant_tag(const ProtocolConfig& c) {
   std::vector<std::string> tags;
@@ -584,8 +589,7 @@ void VprPipeline::evaluate() {
     bool recommended = false;
   };
   std::vector<Scored> methods;
-  const std::string gained_input =
-      config_.expert.input_gain.empty() ? "plain" : fmt::format("{}-input-gain", to_string(config_.expert.input_gain_rule));
+  const std::string gained_input = input_name(config_.expert);
   std::string chosen_on = comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string();
   if (theta_h_ != calibrated)
     chosen_on += fmt::format("; {} there, scaled to the test block's {} recorded places", calibrated, config_.test.size());
@@ -858,8 +862,7 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
           {},
           NEUROSHARD_VERSION,
           "ensemble",
-          config_.expert.input_gain.empty() ? "plain"
-                                            : fmt::format("{}-input-gain", to_string(config_.expert.input_gain_rule)),
+          input_name(config_.expert),
           set.theta_h > 0,
           1,
           config_.recommended};
