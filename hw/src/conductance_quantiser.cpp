@@ -131,13 +131,14 @@ FixedConductanceExpert quantise_conductance(const ExpertNetwork& e, const Curren
   const double ei_units = double(e.excitatory_to_inhibitory) * g_unit;
   auto ei = quantise_group("excitatory -> inhibitory g_e", std::span<const double>(&ei_units, 1), g_unit, o.weight_bits,
                            o.rounding);
-  ei.report.worst_case_step_input = std::abs(fixed::scaled_weight(ei.mantissas[0], ei.exponent));
+  ei.report.worst_case_step_input = std::abs(fixed::synaptic_input(ei.mantissas[0], ei.exponent));
   f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
 
   const double ie_units = double(e.inhibitory_to_excitatory) * g_unit;
   auto ie = quantise_group("inhibitory -> excitatory g_i", std::span<const double>(&ie_units, 1), g_unit, o.weight_bits,
                            o.rounding);
-  ie.report.worst_case_step_input = std::int64_t(cols - 1) * std::abs(fixed::scaled_weight(ie.mantissas[0], ie.exponent));
+  ie.report.worst_case_step_input =
+      column_worst_case(std::vector<std::int32_t>(cols - 1, ie.mantissas[0]), ie.exponent, cols - 1, 1);
   f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
 
   for (auto* g : {&input, &ei, &ie}) {

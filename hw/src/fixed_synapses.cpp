@@ -1,5 +1,7 @@
 #include "neuroshard/hw/fixed_synapses.hpp"
 
+#include <algorithm>
+#include <span>
 #include <vector>
 
 #include "neuroshard/core/aligned_vector.hpp"
@@ -37,10 +39,24 @@ void require_exponent(const ProjectionSite& site, int exponent) {
                    site.target.name(), fixed::kWeightExponentMin, fixed::kWeightExponentMax, exponent);
 }
 
-void require_mantissa(const ProjectionSite& site, std::int64_t mantissa) {
-  if (mantissa < -256 || mantissa > 255)
-    fail_parameter("projection {} -> {}: weight mantissa must be in -256 .. 255 (8 bits and sign), got {}",
-                   site.source.name(), site.target.name(), mantissa);
+// Refuses a mantissa the synapse memory cannot store, naming the first such weight.
+void require_stored(const ProjectionSite& site, const IntMatrix& mantissas, int weight_bits) {
+  if (weight_bits < 1 || weight_bits > fixed::kWeightMantissaBits)
+    fail_parameter("projection {} -> {}: weight_bits must be in 1 .. {}, got {}", site.source.name(), site.target.name(),
+                   fixed::kWeightMantissaBits, weight_bits);
+  const IntMatrix stored = stored_weights(mantissas, weight_bits);
+  const char* sign = weight_sign_of(mantissas) == WeightSign::Mixed ? "mixed-sign"
+                     : weight_sign_of(mantissas) == WeightSign::Inhibitory ? "inhibitory" : "excitatory";
+  for (Eigen::Index j = 0; j < mantissas.cols(); ++j)
+    for (Eigen::Index i = 0; i < mantissas.rows(); ++i)
+      if (stored(i, j) != mantissas(i, j))
+        fail_parameter("projection {} -> {}: weight mantissa {} (source {}, target {}) cannot be stored in a {} group of "
+                       "{} weight bits (it would be stored as {}; hw::stored_weights gives the stored values)",
+                       site.source.name(), site.target.name(), mantissas(i, j), i, j, sign, weight_bits, stored(i, j));
+}
+
+void require_stored(const ProjectionSite& site, std::int32_t mantissa) {
+  require_stored(site, IntMatrix::Constant(1, 1, mantissa), fixed::kWeightMantissaBits);
 }
 
 std::uint16_t checked_delay(const ProjectionSite& site, std::int64_t steps) {
@@ -56,14 +72,16 @@ inline void accumulate(std::int32_t& slot, std::int32_t w) {
   slot = static_cast<std::int32_t>(static_cast<std::uint32_t>(slot) + static_cast<std::uint32_t>(w));
 }
 
-// Per-synapse integer weights and delays. Weights cannot change, so a spike's whole row is
-// scattered when it is emitted into a ring of future per-step input sums (slot = arrival step);
-// each step, the slot that arrives now is added to the compartments' accumulators.
+// Per-synapse integer weights and delays. Weights cannot change, so a spike's whole row of
+// mantissas is scattered when it is emitted into a ring of future per-step sums (slot = arrival
+// step); each step, the sums that arrive now are shifted by the exponent into the compartments'
+// accumulators.
 class IntegerMatrixProjection final : public ProjectionBase {
  public:
-  IntegerMatrixProjection(const ProjectionSite& site, std::int32_t* accumulator, SynapseMatrix matrix)
-      : ProjectionBase(site.source, site.target, site.port), matrix_(std::move(matrix)), accumulator_(accumulator) {
-    // The matrix carries each synapse's scaled weight as a float, exactly (|w| < 2^24); keep it as an integer.
+  IntegerMatrixProjection(const ProjectionSite& site, std::int32_t* accumulator, SynapseMatrix matrix, int exponent)
+      : ProjectionBase(site.source, site.target, site.port), matrix_(std::move(matrix)), accumulator_(accumulator),
+        exponent_(exponent) {
+    // The matrix carries each synapse's mantissa as a float, exactly; keep it as an integer.
     weights_.reserve(matrix_.size());
     for (float w : matrix_.weights()) weights_.push_back(static_cast<std::int32_t>(w));
     std::size_t slots = 1;
@@ -95,8 +113,9 @@ class IntegerMatrixProjection final : public ProjectionBase {
     arrivals_[slot] = 0;
     std::int32_t* __restrict now = ring + slot * n;
     std::int32_t* __restrict acc = accumulator_;
+    const int e = exponent_;
     for (std::size_t j = 0; j < n; ++j) {
-      accumulate(acc[j], now[j]);
+      accumulate(acc[j], fixed::synaptic_input(now[j], e));
       now[j] = 0;
     }
   }
@@ -105,49 +124,85 @@ class IntegerMatrixProjection final : public ProjectionBase {
   SynapseMatrix matrix_;
   std::vector<std::int32_t> weights_;
   std::int32_t* accumulator_;
-  AlignedVector<std::int32_t> ring_;     // (power-of-two slots) x targets
+  int exponent_;
+  AlignedVector<std::int32_t> ring_;     // (power-of-two slots) x targets, mantissa sums
   std::vector<std::uint64_t> arrivals_;  // synapses arriving per slot
   std::size_t ring_mask_ = 0;
 };
 
-// One weight and one delay for every synapse; the pattern decides the targets.
+// One mantissa and one delay for every synapse; the pattern decides the targets and how many
+// of a step's spikes each receives.
 template <class Pattern>
 class IntegerUniformProjection final : public ProjectionBase {
  public:
-  IntegerUniformProjection(const ProjectionSite& site, std::int32_t* accumulator, std::int32_t weight, Step delay)
-      : ProjectionBase(site.source, site.target, site.port), weight_(weight), delay_(delay), accumulator_(accumulator) {}
+  IntegerUniformProjection(const ProjectionSite& site, std::int32_t* accumulator, std::int32_t mantissa, int exponent,
+                           Step delay)
+      : ProjectionBase(site.source, site.target, site.port), mantissa_(mantissa), exponent_(exponent), delay_(delay),
+        accumulator_(accumulator) {}
 
   Step max_delay_steps() const override { return delay_; }
   std::size_t synapse_count() const override { return Pattern::synapses(source_.size()); }
   void deliver_pre(const StepContext& ctx) override {
     if (ctx.step < delay_) return;
-    for (Index s : source_.history().at(ctx.step - delay_)) events_ += Pattern::deliver(accumulator_, target_.size(), s, weight_);
+    const auto spikes = source_.history().at(ctx.step - delay_);
+    if (!spikes.empty()) events_ += Pattern::deliver(accumulator_, target_.size(), spikes, mantissa_, exponent_);
   }
 
  private:
-  std::int32_t weight_;
+  std::int32_t mantissa_;
+  int exponent_;
   Step delay_;
   std::int32_t* accumulator_;
 };
 
+// Source i reaches target i only: one mantissa per target and step.
 struct OneToOnePattern {
   static std::size_t synapses(std::size_t n) { return n; }
-  static std::uint64_t deliver(std::int32_t* acc, std::size_t, Index s, std::int32_t w) {
-    accumulate(acc[s], w);
-    return 1;
+  static std::uint64_t deliver(std::int32_t* acc, std::size_t, std::span<const Index> spikes, std::int32_t m, int e) {
+    const std::int32_t input = fixed::synaptic_input(m, e);
+    for (Index s : spikes) accumulate(acc[s], input);
+    return spikes.size();
   }
 };
 
+// A step's k spikes reach every target k times, less once for a target that spiked itself: two
+// sums, shifted once each (the shift of a negative exponent is not linear).
 struct AllButSelfPattern {
   static std::size_t synapses(std::size_t n) { return n * (n - 1); }
-  static std::uint64_t deliver(std::int32_t* __restrict acc, std::size_t n, Index s, std::int32_t w) {
-    for (std::size_t j = 0; j < s; ++j) accumulate(acc[j], w);
-    for (std::size_t j = s + 1; j < n; ++j) accumulate(acc[j], w);
-    return n - 1;
+  static std::uint64_t deliver(std::int32_t* __restrict acc, std::size_t n, std::span<const Index> spikes, std::int32_t m,
+                               int e) {
+    const auto k = static_cast<std::int32_t>(spikes.size());
+    const std::int32_t all = fixed::synaptic_input(static_cast<std::int32_t>(static_cast<std::uint32_t>(k) * static_cast<std::uint32_t>(m)), e);
+    const std::int32_t but_self =
+        fixed::synaptic_input(static_cast<std::int32_t>(static_cast<std::uint32_t>(k - 1) * static_cast<std::uint32_t>(m)), e);
+    for (std::size_t j = 0; j < n; ++j) accumulate(acc[j], all);
+    for (Index s : spikes) accumulate(acc[s], static_cast<std::int32_t>(static_cast<std::uint32_t>(but_self) - static_cast<std::uint32_t>(all)));
+    return static_cast<std::uint64_t>(k) * (n - 1);
   }
 };
 
 }  // namespace
+
+WeightSign weight_sign_of(const IntMatrix& weights) {
+  if (weights.size() == 0 || weights.minCoeff() >= 0) return WeightSign::Excitatory;
+  return weights.maxCoeff() <= 0 ? WeightSign::Inhibitory : WeightSign::Mixed;
+}
+
+IntMatrix stored_weights(const IntMatrix& weights, int weight_bits) {
+  if (weight_bits < 1 || weight_bits > fixed::kWeightMantissaBits)
+    fail_parameter("weight_bits must be in 1 .. {}, got {}", fixed::kWeightMantissaBits, weight_bits);
+  const WeightSign sign = weight_sign_of(weights);
+  const int dropped = fixed::kWeightMantissaBits - weight_bits + (sign == WeightSign::Mixed ? 1 : 0);
+  const auto keep = [dropped](std::int32_t magnitude) { return (magnitude >> dropped) << dropped; };  // floor
+  IntMatrix stored(weights.rows(), weights.cols());
+  for (Eigen::Index k = 0; k < weights.size(); ++k) {
+    const std::int32_t w = weights.data()[k];
+    stored.data()[k] = sign == WeightSign::Inhibitory ? -keep(std::clamp(-w, 0, 255))
+                       : sign == WeightSign::Excitatory ? keep(std::clamp(w, 0, 255))
+                                                        : keep(std::clamp(w, -256, 255));
+  }
+  return stored;
+}
 
 std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) const {
   std::int32_t* accumulator = accumulator_of(site);
@@ -156,6 +211,7 @@ std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) co
   if (mantissas.rows() != sources || mantissas.cols() != targets)
     fail_parameter("projection {} -> {}: mantissas is {}x{}, expected {}x{} (source size x target size)",
                    site.source.name(), site.target.name(), mantissas.rows(), mantissas.cols(), sources, targets);
+  require_stored(site, mantissas, weight_bits);
   const bool per_synapse = delay_steps.size() > 0;
   if (per_synapse && (delay_steps.rows() != sources || delay_steps.cols() != targets))
     fail_parameter("projection {} -> {}: delay_steps is {}x{}, expected {}x{}", site.source.name(), site.target.name(),
@@ -164,22 +220,19 @@ std::unique_ptr<ProjectionBase> FixedDense::build(const ProjectionSite& site) co
   std::vector<Synapse> synapses;
   synapses.reserve(static_cast<std::size_t>(mantissas.size()));
   for (Eigen::Index i = 0; i < sources; ++i)
-    for (Eigen::Index j = 0; j < targets; ++j) {
-      require_mantissa(site, mantissas(i, j));
-      synapses.push_back({static_cast<Index>(i), static_cast<Index>(j),
-                          static_cast<float>(fixed::scaled_weight(mantissas(i, j), exponent)),
+    for (Eigen::Index j = 0; j < targets; ++j)
+      synapses.push_back({static_cast<Index>(i), static_cast<Index>(j), static_cast<float>(mantissas(i, j)),
                           per_synapse ? checked_delay(site, delay_steps(i, j)) : uniform});
-    }
-  return std::make_unique<IntegerMatrixProjection>(site, accumulator,
-                                                   SynapseMatrix(site.source.size(), site.target.size(), synapses));
+  return std::make_unique<IntegerMatrixProjection>(
+      site, accumulator, SynapseMatrix(site.source.size(), site.target.size(), synapses), exponent);
 }
 
 std::unique_ptr<ProjectionBase> FixedOneToOne::build(const ProjectionSite& site) const {
   std::int32_t* accumulator = accumulator_of(site);
   require_equal_sizes("one-to-one", site);
   require_exponent(site, exponent);
-  require_mantissa(site, mantissa);
-  return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),
+  require_stored(site, mantissa);
+  return std::make_unique<IntegerUniformProjection<OneToOnePattern>>(site, accumulator, mantissa, exponent,
                                                                       checked_delay(site, delay_steps));
 }
 
@@ -187,8 +240,8 @@ std::unique_ptr<ProjectionBase> FixedAllToAllButSelf::build(const ProjectionSite
   std::int32_t* accumulator = accumulator_of(site);
   require_equal_sizes("all-to-all-but-self", site);
   require_exponent(site, exponent);
-  require_mantissa(site, mantissa);
-  return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, accumulator, fixed::scaled_weight(mantissa, exponent),
+  require_stored(site, mantissa);
+  return std::make_unique<IntegerUniformProjection<AllButSelfPattern>>(site, accumulator, mantissa, exponent,
                                                                         checked_delay(site, delay_steps));
 }
 

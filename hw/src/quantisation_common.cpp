@@ -10,9 +10,10 @@ namespace neuroshard::hw {
 
 std::int32_t round_nearest(double x) { return static_cast<std::int32_t>(std::llround(x)); }
 
-std::int32_t quantise_decay(double d, double& relative_error) {
-  const std::int32_t q = std::clamp(round_nearest(d * fixed::kDecayUnity), 0, fixed::kDecayUnity - 1);
-  relative_error = d > 0 ? (q / double(fixed::kDecayUnity) - d) / d : 0.0;
+std::int32_t quantise_decay(double d, double& relative_error, std::int32_t offset) {
+  const std::int32_t q = std::clamp(round_nearest(d * fixed::kDecayUnity) - offset, 0, fixed::kDecayUnity - 1);
+  const double stored = (q + offset) / double(fixed::kDecayUnity);
+  relative_error = d > 0 ? (stored - d) / d : 0.0;
   return q;
 }
 
@@ -57,7 +58,7 @@ QuantisedGroup quantise_group(std::string name, std::span<const double> units, d
     }
     if (m == 0 && x != 0) ++r.zeroed;
     g.mantissas.push_back(m);
-    const double error = (fixed::scaled_weight(m, e) - x) / units_per_value;
+    const double error = (fixed::weight_value(m, e) - x) / units_per_value;
     r.max_abs_error_mv_per_step = std::max(r.max_abs_error_mv_per_step, std::abs(error));
     sum_sq_error += error * error;
     sum_sq += (x / units_per_value) * (x / units_per_value);
@@ -70,10 +71,11 @@ std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int e
   std::int64_t worst = 0;
   for (std::size_t j = 0; j < cols; ++j) {
     std::int64_t sum = 0;
-    for (std::size_t i = 0; i < rows; ++i) sum += std::abs(fixed::scaled_weight(mantissas[i * cols + j], exponent));
+    for (std::size_t i = 0; i < rows; ++i) sum += std::abs(mantissas[i * cols + j]);
     worst = std::max(worst, sum);
   }
-  return worst;
+  // The shift of the sum, in 64 bits: this is a bound, not a register.
+  return exponent >= 0 ? worst << (fixed::kActivationShift + exponent) : (worst >> -exponent) << fixed::kActivationShift;
 }
 
 void require_weight_bits(const ResourceProfile& profile, const QuantiserOptions& o) {
@@ -97,6 +99,7 @@ QuantisedDense quantise_dense(std::string name, const Eigen::MatrixXf& weights, 
   for (std::size_t i = 0; i < rows; ++i)
     for (std::size_t j = 0; j < cols; ++j) d.synapses.mantissas(Eigen::Index(i), Eigen::Index(j)) = g.mantissas[i * cols + j];
   d.synapses.exponent = g.exponent;
+  d.synapses.weight_bits = o.weight_bits;
   d.synapses.delay_steps = delay_steps;
   for (Eigen::Index k = 0; k < delay_steps.size(); ++k)
     if (delay_steps.data()[k] > profile.neurons.max_axon_delay_steps)

@@ -18,13 +18,15 @@ namespace neuroshard::hw {
 
 std::int32_t round_nearest(double x);
 
-// The 12-bit decay field of a per-step loss d (1 - the per-step factor): round(4096 d), clipped
-// to 0 .. 4095; `relative_error` is that of the stored loss against d.
-std::int32_t quantise_decay(double d, double& relative_error);
+// The 12-bit decay field of a per-step loss d (1 - the per-step factor): round(4096 d) - offset,
+// clipped to 0 .. 4095, where the field stands for a loss of (field + offset) / 4096 (offset 1 for
+// the current u, fixed::kCurrentDecayOffset; 0 for v and conductances); `relative_error` is that
+// of the stored loss against d.
+std::int32_t quantise_decay(double d, double& relative_error, std::int32_t offset = 0);
 
 inline constexpr std::int32_t kMantissaMagnitude = (std::int32_t{1} << fixed::kWeightMantissaBits) - 1;
-// -7 halves every mantissa, truncating. With a mantissa step of 1 (8 bits, one sign) -6 holds every
-// weight -7 can; with a coarser step -7 would hold finer ones, but the quantiser does not use it.
+// Below 0 the exponent floors each step's sum of mantissas by 2^-e. The quantiser starts at -6: with
+// a mantissa step of 1 (8 bits, one sign) -6 holds every weight -7 can.
 inline constexpr int kLowestUsefulExponent = -6;
 
 struct QuantisedGroup {
@@ -38,8 +40,8 @@ struct QuantisedGroup {
 QuantisedGroup quantise_group(std::string name, std::span<const double> units, double units_per_value, int weight_bits,
                               WeightRounding rounding);
 
-// The largest sum of |weight| into one target: every source of a (rows x cols, row-major) group
-// firing in the same step.
+// The largest sum of |weight| into one target, in u units: every source of a (rows x cols,
+// row-major) group firing in the same step.
 std::int64_t column_worst_case(const std::vector<std::int32_t>& mantissas, int exponent, std::size_t rows, std::size_t cols);
 
 // Throws ParameterError unless the options' weight bits are within the profile's.

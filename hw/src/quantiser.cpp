@@ -45,7 +45,7 @@ double safe_ratio(double limit, double magnitude) {
 }
 
 void quantise_decays(double du, double dv, FixedCompartment::Parameters& p, PopulationQuantisation& r) {
-  p.du = r.du = quantise_decay(du, r.du_relative_error);
+  p.du = r.du = quantise_decay(du, r.du_relative_error, fixed::kCurrentDecayOffset);
   p.dv = r.dv = quantise_decay(dv, r.dv_relative_error);
 }
 
@@ -54,8 +54,8 @@ void quantise_bias(double bias_mv, double scale, FixedCompartment::Parameters& p
   int e = 0;
   while (e < fixed::kBiasExponentMax && std::abs(round_nearest(units / std::ldexp(1.0, e))) > fixed::kBiasMantissaMax) ++e;
   const std::int32_t m = std::clamp(round_nearest(units / std::ldexp(1.0, e)), -fixed::kBiasMantissaMax, fixed::kBiasMantissaMax);
-  p.bias_mantissa = r.bias_mantissa = m;
-  p.bias_exponent = r.bias_exponent = e;
+  p.bias_mantissas = {r.bias_mantissa = m};
+  p.bias_exponents = {r.bias_exponent = e};
   r.bias_error_mv = fixed::bias_value(m, e) / scale - bias_mv;
 }
 
@@ -203,19 +203,19 @@ FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, con
   const double ei_units = double(c.excitatory_to_inhibitory) * pi.scale_per_mv;
   auto ei = quantise_group("excitatory -> inhibitory", std::span<const double>(&ei_units, 1), pi.scale_per_mv,
                            o.weight_bits, o.rounding);
-  ei.report.worst_case_step_input = std::abs(fixed::scaled_weight(ei.mantissas[0], ei.exponent));
+  ei.report.worst_case_step_input = std::abs(fixed::synaptic_input(ei.mantissas[0], ei.exponent));
   f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
 
   const double ie_units = double(c.inhibitory_to_excitatory) * pe.scale_per_mv;
   auto ie = quantise_group("inhibitory -> excitatory", std::span<const double>(&ie_units, 1), pe.scale_per_mv,
                            o.weight_bits, o.rounding);
   ie.report.worst_case_step_input =
-      std::int64_t(cols - 1) * std::abs(fixed::scaled_weight(ie.mantissas[0], ie.exponent));
+      column_worst_case(std::vector<std::int32_t>(cols - 1, ie.mantissas[0]), ie.exponent, cols - 1, 1);
   f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
 
   for (auto* g : {&input, &ei, &ie}) {
     if (g->report.worst_case_step_input > report.accumulator_limit) {
-      const std::int64_t largest = std::max<std::int64_t>(1, std::abs(fixed::scaled_weight(
+      const std::int64_t largest = std::max<std::int64_t>(1, std::abs(fixed::synaptic_input(
           *std::max_element(g->mantissas.begin(), g->mantissas.end(), [](auto a, auto b) { return std::abs(a) < std::abs(b); }),
           g->exponent)));
       report.notes.push_back(fmt::format("{}: if every source fired in one step the input ({} units) would wrap the "

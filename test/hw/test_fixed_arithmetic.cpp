@@ -1,6 +1,8 @@
 // The integer primitives against values worked out by hand.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 
 namespace fx = neuroshard::hw::fixed;
@@ -15,10 +17,22 @@ TEST(FixedArithmetic, DecayTruncatesTowardZero) {
   EXPECT_EQ(fx::decay(-1, 1), 0);
   EXPECT_EQ(fx::decay(-4097, 1), -4095);
   EXPECT_EQ(fx::decay(4097, 1), 4095);
-  // du = 0 keeps the value, du = 4095 keeps 1/4096 of it.
+  // dv = 0 keeps the value, dv = 4095 keeps 1/4096 of it.
   EXPECT_EQ(fx::decay(-8388607, 0), -8388607);
   EXPECT_EQ(fx::decay(8388607, 4095), 2047);   // 8388607 / 4096 = 2047.9998
   EXPECT_EQ(fx::decay(-8388607, 4095), -2047);
+}
+
+TEST(FixedArithmetic, CurrentDecayFieldIsOffsetByOne) {
+  // u keeps u (4096 - (du + 1)) / 4096: du = 1023 keeps 3/4, du = 0 still loses 1/4096, du = 4095 clears.
+  EXPECT_EQ(fx::decay_current(6400, 1023), 4800);
+  EXPECT_EQ(fx::decay_current(-2025, 1023), -1518);
+  EXPECT_EQ(fx::decay_current(8388607, 0), 8386559);   // 8388607 * 4095 / 4096 = 8386559.02
+  EXPECT_EQ(fx::decay_current(-8388607, 0), -8386559);
+  EXPECT_EQ(fx::decay_current(4096, 0), 4095);
+  EXPECT_EQ(fx::decay_current(4095, 0), 4094);          // 4094.0002
+  EXPECT_EQ(fx::decay_current(8388607, 4095), 0);
+  EXPECT_EQ(fx::decay_current(8388607, 4094), 2047);   // keeps 1/4096
 }
 
 TEST(FixedArithmetic, WrapsAt24Bits) {
@@ -40,19 +54,28 @@ TEST(FixedArithmetic, SaturatesSymmetrically) {
   EXPECT_EQ(fx::saturate(-5, 24), -5);
 }
 
-TEST(FixedArithmetic, WeightExponentShifts) {
-  // mantissa * 2^(6 + exponent)
-  EXPECT_EQ(fx::scaled_weight(100, 0), 6400);
-  EXPECT_EQ(fx::scaled_weight(100, 3), 51200);
-  EXPECT_EQ(fx::scaled_weight(255, 7), 2088960);
-  EXPECT_EQ(fx::scaled_weight(-256, 7), -2097152);
-  EXPECT_EQ(fx::scaled_weight(100, -6), 100);
-  EXPECT_EQ(fx::scaled_weight(-3, -5), -6);
-  // -7: one bit to the right per weight, toward zero.
-  EXPECT_EQ(fx::scaled_weight(100, -7), 50);
-  EXPECT_EQ(fx::scaled_weight(101, -7), 50);
-  EXPECT_EQ(fx::scaled_weight(-101, -7), -50);
-  EXPECT_EQ(fx::scaled_weight(1, -7), 0);
+TEST(FixedArithmetic, ExponentShiftsTheSumThenSix) {
+  // (sum << e) << 6 for e >= 0.
+  EXPECT_EQ(fx::synaptic_input(100, 0), 6400);
+  EXPECT_EQ(fx::synaptic_input(100, 3), 51200);
+  EXPECT_EQ(fx::synaptic_input(255, 7), 2088960);
+  EXPECT_EQ(fx::synaptic_input(-256, 7), -2097152);
+  // (sum >> -e) << 6 for e < 0: the sum is floored to whole activation units.
+  EXPECT_EQ(fx::synaptic_input(100, -6), 64);     // 100 / 64 = 1.56 -> 1
+  EXPECT_EQ(fx::synaptic_input(128, -6), 128);
+  EXPECT_EQ(fx::synaptic_input(-3, -5), -64);     // -0.09 -> -1 (floor, not toward zero)
+  EXPECT_EQ(fx::synaptic_input(1, -1), 0);
+  EXPECT_EQ(fx::synaptic_input(-1, -1), -64);
+  EXPECT_EQ(fx::synaptic_input(101, -7), 0);
+  EXPECT_EQ(fx::synaptic_input(-101, -7), -64);
+  // Beyond 32 bits it wraps like the register: 2^25 activation units << 6 = 2^31.
+  EXPECT_EQ(fx::synaptic_input(1 << 18, 7), std::numeric_limits<std::int32_t>::min());
+}
+
+TEST(FixedArithmetic, WeightValueIsExactInsideASum) {
+  EXPECT_EQ(fx::weight_value(100, 0), 6400.0);
+  EXPECT_EQ(fx::weight_value(100, -6), 100.0);
+  EXPECT_EQ(fx::weight_value(-3, -7), -1.5);
 }
 
 TEST(FixedArithmetic, BiasAndThresholdFields) {

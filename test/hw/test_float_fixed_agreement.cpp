@@ -73,7 +73,7 @@ Trajectory run_float(const std::vector<Spike>& input, Step steps) {
 Trajectory run_fixed(const std::vector<Spike>& input, Step steps) {
   return run(input, steps, [](Partition& p, PopulationBase& source) -> PopulationBase& {
     hw::FixedCompartment::Parameters c;
-    c.du = kDu;
+    c.du = kDu - hw::fixed::kCurrentDecayOffset;  // the field that stands for a loss of kDu / 4096
     c.dv = kDv;
     c.threshold_mantissas = {std::int32_t(20 * kScale / 64)};  // 20 mV
     c.refractory_steps = 3;

@@ -49,8 +49,10 @@ TEST(Quantiser, ScaleDecaysThresholdsAndWeightsByHand) {
   EXPECT_EQ(pe.scale_reason, "the largest threshold");
   // 10 mV -> 43690.33 -> 43690, 20 -> 87380.67 -> 87381, 30 -> 131071.
   EXPECT_EQ(f.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 87381, 131071}));
-  // du = round(0.25 * 4096) = 1024; dv = round(0.001999 * 4096) = round(8.188) = 8, 2.3 % too fast.
-  EXPECT_EQ(f.excitatory.du, 1024);
+  // du = round(0.25 * 4096) - 1 = 1023 (u's field is offset by one); dv = round(0.001999 * 4096) =
+  // round(8.188) = 8, 2.3 % too fast.
+  EXPECT_EQ(f.excitatory.du, 1023);
+  EXPECT_EQ(pe.du_relative_error, 0.0);
   EXPECT_EQ(f.excitatory.dv, 8);
   EXPECT_NEAR(pe.dv_relative_error, (8 / 4096.0 - 0.001999) / 0.001999, 1e-12);
   // Input weights: 0.5 mV = 139809.07 units needs 2^(6+e) >= 548.3: e = 4, unit 1024 units.
@@ -156,8 +158,8 @@ TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {
   EXPECT_EQ(f.inhibitory.v_init, -((1 << 22) - 1));
   EXPECT_EQ(f.inhibitory.threshold_mantissas, (std::vector<std::int32_t>{98304}));  // 98303.98
   // Bias: -0.2985 mV = -31299.99 units: exponent 3, mantissa -3912 (x 8 = -31296).
-  EXPECT_EQ(f.inhibitory.bias_exponent, 3);
-  EXPECT_EQ(f.inhibitory.bias_mantissa, -3912);
+  EXPECT_EQ(f.inhibitory.bias_exponents, std::vector<int>{3});
+  EXPECT_EQ(f.inhibitory.bias_mantissas, std::vector<std::int32_t>{-3912});
   EXPECT_NEAR(pi.bias_error_mv, (-31296 - c.inhibitory.bias * pi.scale_per_mv) / pi.scale_per_mv, 1e-9);
 
   // Without the power-of-two restriction the floor is rounded in the threshold's scale.
