@@ -104,9 +104,13 @@ std::string HardwareReport::to_table() const {
                          p.thresholds.distinct_float, p.thresholds.distinct_fixed);
       if (!p.thresholds.representable) out += fmt::format("  threshold fallback: {}\n", p.thresholds.fallback);
     }
+    const auto step_floor = [](const GroupQuantisation& g) {
+      return g.step_floor_mv_per_step > 0 ? fmt::format(", each step's sum floored (< {:.3g} {})", g.step_floor_mv_per_step, g.unit)
+                                          : std::string();
+    };
     for (const auto& g : q.groups)
-      out += fmt::format("{}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed\n", g.name, g.exponent,
-                         g.weight_bits, g.relative_rms_error, g.zeroed);
+      out += fmt::format("{}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed{}\n", g.name, g.exponent,
+                         g.weight_bits, g.relative_rms_error, g.zeroed, step_floor(g));
     if (const auto& fc = experts.front().forms.fixed_conductance) {
       out += "conductance model (programmable neurons):\n";
       for (const auto& p : fc->report.populations)
@@ -115,8 +119,8 @@ std::string HardwareReport::to_table() const {
                            p.name, p.scale_per_mv, p.conductance_shift, p.dge, p.dgi, p.membrane_multiplier,
                            p.membrane_shift, 100 * p.membrane_relative_error, p.substeps, p.distinct_thresholds);
       for (const auto& g : fc->report.groups)
-        out += fmt::format("  {}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed\n", g.name,
-                           g.exponent, g.weight_bits, g.relative_rms_error, g.zeroed);
+        out += fmt::format("  {}: exponent {}, {} bits, relative rms error {:.4f}, {} weights zeroed{}\n", g.name,
+                           g.exponent, g.weight_bits, g.relative_rms_error, g.zeroed, step_floor(g));
     }
     out += "\n";
   }

@@ -47,6 +47,7 @@ QuantisedGroup quantise_group(std::string name, std::span<const double> units, d
   while (e < fixed::kWeightExponentMax && std::abs(mantissa_of(max_abs, e)) > max_mantissa) ++e;
   g.exponent = r.exponent = e;
   r.unit_mv_per_step = std::ldexp(1.0, fixed::kActivationShift + e) / units_per_value;
+  r.step_floor_mv_per_step = e < 0 ? std::ldexp(1.0, fixed::kActivationShift) / units_per_value : 0.0;
 
   double sum_sq_error = 0, sum_sq = 0;
   g.mantissas.reserve(units.size());

@@ -239,6 +239,7 @@ nlohmann::json GroupQuantisation::to_json() const {
                            {"unit_mv_per_step", unit_mv_per_step},
                            {"max_abs_error_mv_per_step", max_abs_error_mv_per_step},
                            {"relative_rms_error", relative_rms_error},
+                           {"step_floor_mv_per_step", step_floor_mv_per_step},
                            {"zeroed", zeroed},
                            {"clipped", clipped},
                            {"worst_case_step_input", worst_case_step_input}});

@@ -138,6 +138,9 @@ TEST(Quantiser, MixedSignLosesOneBitAndTheExponentStopsAtMinusSix) {
   const FixedExpert tiny = quantise(c, unlimited_thresholds());
   EXPECT_EQ(tiny.input.exponent, -6);
   EXPECT_EQ(tiny.input.mantissas(0, 0), 0);  // 0.14 units
+  // A negative exponent floors each step's sum to whole activation units (64 units); the report says how much.
+  EXPECT_EQ(f.report.groups[0].step_floor_mv_per_step, 0.0);
+  EXPECT_NEAR(tiny.report.groups[0].step_floor_mv_per_step, 64 / tiny.report.populations[0].scale_per_mv, 1e-12);
 }
 
 TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {

@@ -68,6 +68,9 @@ struct GroupQuantisation {
   double unit_mv_per_step = 0;           // the value of one mantissa step, in `unit`
   double max_abs_error_mv_per_step = 0;
   double relative_rms_error = 0;         // rms error / rms weight
+  // With a negative exponent each step's sum into a target is floored to whole activation units:
+  // up to this much (in `unit`) is lost per step and target; 0 for exponents >= 0.
+  double step_floor_mv_per_step = 0;
   std::size_t zeroed = 0, clipped = 0;   // non-zero weights that became 0; weights above the range
   std::int64_t worst_case_step_input = 0;  // target units, every source of the group firing in one step
   nlohmann::json to_json() const;
