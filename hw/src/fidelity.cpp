@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "neuroshard/core/error.hpp"
@@ -10,7 +11,8 @@ namespace neuroshard::hw {
 
 namespace {
 
-double pearson(std::span<const double> x, std::span<const double> y) {
+// Empty where either vector is constant: r has no value there (0 / 0).
+std::optional<double> pearson(std::span<const double> x, std::span<const double> y) {
   const double n = double(x.size());
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
@@ -22,14 +24,16 @@ double pearson(std::span<const double> x, std::span<const double> y) {
     sxx += (x[i] - mx) * (x[i] - mx);
     syy += (y[i] - my) * (y[i] - my);
   }
-  if (sxx == 0 && syy == 0) return 1.0;  // both constant: identical up to the count level
-  if (sxx == 0 || syy == 0) return 0.0;
+  if (sxx == 0 || syy == 0) return std::nullopt;
   return sxy / std::sqrt(sxx * syy);
 }
 
-template <class Counts>
-std::size_t winner(const Counts& counts) {
-  return std::size_t(std::max_element(counts.begin(), counts.end()) - counts.begin());
+// The index of the largest value (ties: the lowest), or none where every value is zero.
+template <class Values>
+std::optional<std::size_t> winner(const Values& values) {
+  const auto best = std::max_element(values.begin(), values.end());
+  if (best == values.end() || *best <= 0) return std::nullopt;
+  return std::size_t(best - values.begin());
 }
 
 // Mean count of the neurons of each label.
@@ -44,6 +48,11 @@ std::vector<double> label_scores(const std::vector<std::uint32_t>& counts, std::
   return sum;
 }
 
+std::optional<double> fraction(std::size_t part, std::size_t whole) {
+  if (whole == 0) return std::nullopt;
+  return double(part) / double(whole);
+}
+
 }  // namespace
 
 CountComparison compare_counts(std::string reference, const std::vector<std::vector<std::uint32_t>>& a,
@@ -52,32 +61,45 @@ CountComparison compare_counts(std::string reference, const std::vector<std::vec
   if (a.size() != b.size() || a.empty())
     fail_parameter("compare_counts: {} has {} presentations and {} has {}; expected the same, at least one", reference,
                    a.size(), candidate, b.size());
-  CountComparison c{std::move(reference), std::move(candidate)};
+  CountComparison c;
+  c.reference = std::move(reference);
+  c.candidate = std::move(candidate);
+  c.presentations = a.size();
   std::vector<double> all_a, all_b, scores_a, scores_b;
-  std::size_t agree = 0, best_agree = 0;
+  std::size_t agree = 0, best_agree = 0, correlated = 0;
+  double correlation_sum = 0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     if (a[k].size() != b[k].size()) fail_parameter("compare_counts: presentation {} has different neuron counts", k);
+    const auto wa = winner(a[k]), wb = winner(b[k]);
+    const bool silent = !wa && !wb;
+    c.silent_presentations += silent ? 1 : 0;
     if (!labels.empty()) {
       if (labels.size() != a[k].size())
         fail_parameter("compare_counts: {} labels for {} neurons; expected one per neuron", labels.size(), a[k].size());
       const auto sa = label_scores(a[k], labels), sb = label_scores(b[k], labels);
-      best_agree += winner(sa) == winner(sb) ? 1 : 0;
+      const auto la = winner(sa);
+      best_agree += !silent && la && la == winner(sb) ? 1 : 0;
       scores_a.insert(scores_a.end(), sa.begin(), sa.end());
       scores_b.insert(scores_b.end(), sb.begin(), sb.end());
     }
     std::vector<double> xa(a[k].begin(), a[k].end()), xb(b[k].begin(), b[k].end());
-    c.mean_presentation_correlation += pearson(xa, xb) / double(a.size());
+    if (const auto r = pearson(xa, xb)) {
+      correlation_sum += *r;
+      ++correlated;
+    }
     all_a.insert(all_a.end(), xa.begin(), xa.end());
     all_b.insert(all_b.end(), xb.begin(), xb.end());
-    agree += winner(a[k]) == winner(b[k]) ? 1 : 0;
+    agree += !silent && wa == wb ? 1 : 0;
     for (auto v : a[k]) c.reference_spikes += v;
     for (auto v : b[k]) c.candidate_spikes += v;
   }
   c.correlation = pearson(all_a, all_b);
-  c.winner_agreement = double(agree) / double(a.size());
+  c.uncorrelated_presentations = a.size() - correlated;
+  if (correlated > 0) c.mean_presentation_correlation = correlation_sum / double(correlated);
+  c.winner_agreement = fraction(agree, a.size() - c.silent_presentations);
   if (!labels.empty()) {
     c.score_correlation = pearson(scores_a, scores_b);
-    c.best_label_agreement = double(best_agree) / double(a.size());
+    c.best_label_agreement = fraction(best_agree, a.size() - c.silent_presentations);
   }
   return c;
 }
@@ -109,14 +131,27 @@ FidelityReport measure_fidelity(const ExpertForms& expert, std::span<const std::
   return r;
 }
 
+namespace {
+
+nlohmann::json or_null(const std::optional<double>& value) { return value ? nlohmann::json(*value) : nlohmann::json(); }
+
+std::string cell(const std::optional<double>& value, int width, int precision) {
+  return value ? fmt::format("{:>{}.{}f}", *value, width, precision) : fmt::format("{:>{}}", "n/a", width);
+}
+
+}  // namespace
+
 nlohmann::json CountComparison::to_json() const {
   return {{"reference", reference},
           {"candidate", candidate},
-          {"correlation", correlation},
-          {"mean_presentation_correlation", mean_presentation_correlation},
-          {"winner_agreement", winner_agreement},
-          {"score_correlation", score_correlation},
-          {"best_label_agreement", best_label_agreement},
+          {"presentations", presentations},
+          {"correlation", or_null(correlation)},
+          {"mean_presentation_correlation", or_null(mean_presentation_correlation)},
+          {"uncorrelated_presentations", uncorrelated_presentations},
+          {"silent_presentations", silent_presentations},
+          {"winner_agreement", or_null(winner_agreement)},
+          {"score_correlation", or_null(score_correlation)},
+          {"best_label_agreement", or_null(best_label_agreement)},
           {"reference_spikes", reference_spikes},
           {"candidate_spikes", candidate_spikes}};
 }
@@ -141,11 +176,19 @@ std::string FidelityReport::to_table() const {
                                                                    {"noise floor", &noise_floor},
                                                                    {"noise floor", &current_noise_floor}};
   if (conductance_quantisation) rows.push_back({"quantisation", &*conductance_quantisation});
-  for (const auto& [name, c] : rows)
-    out += fmt::format("{:<13} {:<18} {:<19} {:>7.4f} {:>7.4f} {:>7.2f} {:>7.4f} {:>7.2f} {:>8} {:>8}\n", name,
-                       c->reference, c->candidate, c->correlation, c->mean_presentation_correlation, c->winner_agreement,
-                       c->score_correlation, c->best_label_agreement, c->reference_spikes, c->candidate_spikes);
-  return out;
+  std::string notes;
+  for (const auto& [name, c] : rows) {
+    out += fmt::format("{:<13} {:<18} {:<19} {} {} {} {} {} {:>8} {:>8}\n", name, c->reference, c->candidate,
+                       cell(c->correlation, 7, 4), cell(c->mean_presentation_correlation, 7, 4),
+                       cell(c->winner_agreement, 7, 2), cell(c->score_correlation, 7, 4),
+                       cell(c->best_label_agreement, 7, 2), c->reference_spikes, c->candidate_spikes);
+    if (c->uncorrelated_presentations > 0 || c->silent_presentations > 0)
+      notes += fmt::format("{} {} -> {}: {} of {} presentations without a correlation (one side's counts all "
+                           "equal), left out of p-corr; {} silent on both sides, left out of winner and best\n",
+                           name, c->reference, c->candidate, c->uncorrelated_presentations, c->presentations,
+                           c->silent_presentations);
+  }
+  return out + notes;
 }
 
 }  // namespace neuroshard::hw

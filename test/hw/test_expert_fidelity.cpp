@@ -4,6 +4,7 @@
 // exist, the expert's weights are synthetic: each neuron's weights follow one of the 25 images.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -70,6 +71,12 @@ Measured measure(const std::string& profile_name, std::size_t queries) {
   return m;
 }
 
+// The correlation a bound below needs; an undefined one (a side whose counts are all equal) fails.
+double r(const CountComparison& c) {
+  if (!c.correlation) ADD_FAILURE() << c.reference << " -> " << c.candidate << ": no correlation (counts all equal)";
+  return c.correlation.value_or(std::nan(""));
+}
+
 }  // namespace
 
 // Bounds: the noise floor is the float current model against itself on another Poisson draw of
@@ -78,23 +85,23 @@ TEST(ExpertFidelity, MappingAndQuantisationOnNordlandLoihi2) {
   const Measured m = measure("loihi2", 10);
   if (m.fidelity.presentations == 0) GTEST_SKIP() << "Nordland images not found under " << NEUROSHARD_SHARED_DATA;
   EXPECT_GT(m.fidelity.mapping.reference_spikes, 500u);
-  EXPECT_GT(m.fidelity.mapping.correlation, 0.85);
-  EXPECT_GT(m.fidelity.quantisation.correlation, m.fidelity.current_noise_floor.correlation - 0.05);
-  EXPECT_GT(m.fidelity.end_to_end.correlation, 0.85);
-  EXPECT_GT(m.fidelity.noise_floor.correlation, 0.9);
+  EXPECT_GT(r(m.fidelity.mapping), 0.85);
+  EXPECT_GT(r(m.fidelity.quantisation), r(m.fidelity.current_noise_floor) - 0.05);
+  EXPECT_GT(r(m.fidelity.end_to_end), 0.85);
+  EXPECT_GT(r(m.fidelity.noise_floor), 0.9);
   EXPECT_TRUE(m.quantisation.populations[0].thresholds.representable);
   // The conductance program needs no mapping: the integers stay at the conductance noise floor.
   ASSERT_TRUE(m.fidelity.conductance_quantisation);
-  EXPECT_GT(m.fidelity.conductance_quantisation->correlation, m.fidelity.noise_floor.correlation - 0.05);
+  EXPECT_GT(r(*m.fidelity.conductance_quantisation), r(m.fidelity.noise_floor) - 0.05);
 }
 
 TEST(ExpertFidelity, MappingAndQuantisationOnNordlandLoihi1) {
   // No hold-off (the timer becomes a 63-step refractory hold) and 8 thresholds per core.
   const Measured m = measure("loihi1", 10);
   if (m.fidelity.presentations == 0) GTEST_SKIP() << "Nordland images not found under " << NEUROSHARD_SHARED_DATA;
-  EXPECT_GT(m.fidelity.mapping.correlation, 0.8);
-  EXPECT_GT(m.fidelity.quantisation.correlation, m.fidelity.current_noise_floor.correlation - 0.05);
-  EXPECT_GT(m.fidelity.end_to_end.correlation, 0.8);
+  EXPECT_GT(r(m.fidelity.mapping), 0.8);
+  EXPECT_GT(r(m.fidelity.quantisation), r(m.fidelity.current_noise_floor) - 0.05);
+  EXPECT_GT(r(m.fidelity.end_to_end), 0.8);
   EXPECT_FALSE(m.quantisation.populations[0].thresholds.representable);
   EXPECT_LT(m.quantisation.populations[0].thresholds.max_abs_error_mv, 0.5);
   EXPECT_FALSE(m.fidelity.conductance_quantisation);  // fixed-function compartments only

@@ -19,13 +19,21 @@
 
 namespace neuroshard::hw {
 
+// Pearson's r is undefined where either side's counts are all equal (a silent model, for one),
+// and a silent side has no most active neuron: such figures are empty (null in JSON, "n/a" in
+// the table), never 1, so two silent models do not score perfect fidelity.
 struct CountComparison {
   std::string reference, candidate;
-  double correlation = 0;               // Pearson, over every (presentation, neuron) count
-  double mean_presentation_correlation = 0;
-  double winner_agreement = 0;          // presentations whose most active neuron is the same
-  double score_correlation = 0;         // Pearson over every (presentation, label) mean count; labels only
-  double best_label_agreement = 0;      // presentations whose best label is the same; labels only
+  std::size_t presentations = 0;
+  std::optional<double> correlation;                    // Pearson, over every (presentation, neuron) count
+  std::optional<double> mean_presentation_correlation;  // over the presentations where r is defined
+  std::size_t uncorrelated_presentations = 0;  // left out of that mean: one side's counts all equal there
+  std::size_t silent_presentations = 0;        // no spike on either side: left out of both agreements
+  // Of the other presentations, those whose most active neuron (ties: the lowest index; a silent
+  // side has none) is the same on both sides.
+  std::optional<double> winner_agreement;
+  std::optional<double> score_correlation;     // Pearson over every (presentation, label) mean count; labels only
+  std::optional<double> best_label_agreement;  // as winner_agreement, for the best label; labels only
   std::uint64_t reference_spikes = 0, candidate_spikes = 0;
   nlohmann::json to_json() const;
 };
