@@ -1,11 +1,12 @@
 // The reference network's models against Brian2: a 20-input, 10 excitatory + 10 inhibitory network
 // with STDP and adaptive thresholds, built with the neuroshard API from the parameters, input,
 // initial weights and delays stored in test/fixtures/brian2_trace/trace_<scenario>.json (made by
-// make_trace.py there), must produce Brian2's spikes, final weights and final thresholds.
+// make_trace.py there), must produce Brian2's spikes at Brian2's steps, and its final weights and final thresholds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -92,14 +93,9 @@ Trains trains_of(const std::vector<SpikeEvent>& events) {
   return trains;
 }
 
-struct TrainComparison {
-  std::size_t expected = 0, exact = 0, within_one_step = 0;
-};
-
-// Pairs the k-th spike of each neuron in both runs; reports every pair more than a step apart.
-TrainComparison compare(const Trains& expected, const Trains& actual, const char* population) {
-  TrainComparison c;
-  for (const auto& [neuron, want] : expected) c.expected += want.size();
+// Pairs the k-th spike of each neuron in both runs; every pair must be at the same step.
+std::size_t compare(const Trains& expected, const Trains& actual, const char* population) {
+  std::size_t compared = 0;
   for (const auto& [neuron, got] : actual)
     EXPECT_TRUE(expected.count(neuron)) << population << " neuron " << neuron << " fired " << got.size()
                                         << " times; Brian2 never fired it";
@@ -107,18 +103,14 @@ TrainComparison compare(const Trains& expected, const Trains& actual, const char
     const auto it = actual.find(neuron);
     const std::vector<Step> got = it == actual.end() ? std::vector<Step>{} : it->second;
     EXPECT_EQ(got.size(), want.size()) << population << " neuron " << neuron << ": spike count";
-    std::size_t far = 0;
-    for (std::size_t k = 0; k < std::min(got.size(), want.size()); ++k) {
-      const Step gap = std::llabs(got[k] - want[k]);
-      c.exact += gap == 0;
-      c.within_one_step += gap <= 1;
-      if (gap > 1 && far++ == 0)  // once trains part, every later spike differs: report the first
+    for (std::size_t k = 0; k < std::min(got.size(), want.size()); ++k, ++compared)
+      if (got[k] != want[k]) {  // once trains part, every later spike differs: report the first
         ADD_FAILURE() << population << " neuron " << neuron << " spike " << k << ": step " << got[k]
                       << ", Brian2 step " << want[k];
-    }
-    EXPECT_EQ(far, 0u) << population << " neuron " << neuron << ": spikes more than one step from Brian2's";
+        break;
+      }
   }
-  return c;
+  return compared;
 }
 
 // One simulated scenario: the fixture and what neuroshard made of it.
@@ -182,18 +174,20 @@ TEST_P(Brian2Trace, FixtureIsRichEnoughToMeanSomething) {
   EXPECT_GE(trains_of(trace().at("exc_spikes")).size(), 5u) << "most excitatory neurons should fire";
 }
 
-TEST_P(Brian2Trace, ExcitatorySpikesMatchWithinOneStep) {
-  const auto c = compare(trains_of(trace().at("exc_spikes")), trains_of(run().exc_spikes->events()), "excitatory");
-  EXPECT_EQ(run().exc_spikes->events().size(), c.expected);
-  std::printf("%s excitatory: %zu Brian2 spikes, %zu at the same step, %zu within one step\n", GetParam().c_str(),
-              c.expected, c.exact, c.within_one_step);
+TEST_P(Brian2Trace, ExcitatorySpikesAtBrian2Steps) {
+  const auto expected = trains_of(trace().at("exc_spikes"));
+  EXPECT_EQ(run().exc_spikes->events().size(), trace().at("exc_spikes").size());
+  const std::size_t compared = compare(expected, trains_of(run().exc_spikes->events()), "excitatory");
+  std::printf("%s excitatory: %zu Brian2 spikes, %zu compared step by step\n", GetParam().c_str(),
+              trace().at("exc_spikes").size(), compared);
 }
 
-TEST_P(Brian2Trace, InhibitorySpikesMatchWithinOneStep) {
-  const auto c = compare(trains_of(trace().at("inh_spikes")), trains_of(run().inh_spikes->events()), "inhibitory");
-  EXPECT_EQ(run().inh_spikes->events().size(), c.expected);
-  std::printf("%s inhibitory: %zu Brian2 spikes, %zu at the same step, %zu within one step\n", GetParam().c_str(),
-              c.expected, c.exact, c.within_one_step);
+TEST_P(Brian2Trace, InhibitorySpikesAtBrian2Steps) {
+  const auto expected = trains_of(trace().at("inh_spikes"));
+  EXPECT_EQ(run().inh_spikes->events().size(), trace().at("inh_spikes").size());
+  const std::size_t compared = compare(expected, trains_of(run().inh_spikes->events()), "inhibitory");
+  std::printf("%s inhibitory: %zu Brian2 spikes, %zu compared step by step\n", GetParam().c_str(),
+              trace().at("inh_spikes").size(), compared);
 }
 
 TEST_P(Brian2Trace, FinalWeightsMatch) {
