@@ -5,8 +5,6 @@
 // projection); the recurrent E->I and I->E deliveries are reported separately as recurrent_events.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
-
 #include "reference_expert_network.hpp"
 
 namespace {
@@ -15,10 +13,10 @@ namespace {
 void present(benchmark::State& state, bool learning, const std::vector<std::vector<float>>& images,
              const neuroshard::bench::ReferenceExpertOptions& options = {}) {
   using namespace neuroshard;
-  const double dt_ms = options.dt_ms;
   bench::ReferenceExpert expert(options);
   for (int warm = 0; warm < 3; ++warm) expert.present(images[0], true);  // past the synchronous first image
   const std::uint64_t plastic0 = expert.plastic.events(), all0 = expert.partition.synaptic_events();
+  const Step step0 = expert.partition.now();
   std::uint64_t spikes = 0;
   std::size_t next = 0;
   for (auto _ : state) {
@@ -37,8 +35,12 @@ void present(benchmark::State& state, bool learning, const std::vector<std::vect
     state.counters["ns_per_event"] =
         benchmark::Counter(events * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   }
-  const double steps = std::round(500.0 / dt_ms);
-  state.counters["neuron_steps_per_s"] = benchmark::Counter(1584.0 * steps * n, benchmark::Counter::kIsRate);
+  // Neuron-steps of the network as built (inputs included) over the steps it advanced, closed-form
+  // rests included: simulated neuron time per second.
+  double neurons = 0;
+  for (const auto& population : expert.partition.populations()) neurons += static_cast<double>(population->size());
+  const double steps = static_cast<double>(expert.partition.now() - step0);
+  state.counters["neuron_steps_per_s"] = benchmark::Counter(neurons * steps, benchmark::Counter::kIsRate);
   if (options.closed_form_rest) state.counters["rest_steps_relaxed"] = expert.rest_steps_relaxed();
 }
 

@@ -84,6 +84,7 @@ void run(benchmark::State& state, hw::Backend backend, double dt_ms) {
   Presenter p(backend, dt_ms, expert());
   for (int warm = 0; warm < 2; ++warm) p.present();
   const std::uint64_t events0 = p.partition.synaptic_events();
+  const Step step0 = p.partition.now();
   std::uint64_t spikes = 0;
   for (auto _ : state) {
     p.counts.restart();
@@ -91,11 +92,11 @@ void run(benchmark::State& state, hw::Backend backend, double dt_ms) {
     spikes += p.counts.total();
   }
   const double n = double(state.iterations());
-  const double steps = 500.0 / dt_ms;
+  const double steps = double(p.partition.now() - step0);
   state.counters["dt_ms"] = dt_ms;
   state.counters["exc_spikes"] = double(spikes) / n;
   state.counters["events_per_presentation"] = double(p.partition.synaptic_events() - events0) / n;
-  state.counters["ns_per_step"] = benchmark::Counter(steps * n * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] = benchmark::Counter(steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_FloatConductanceExpert(benchmark::State& state) { run(state, hw::Backend::FloatConductance, 0.1); }
