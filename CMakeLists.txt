@@ -51,5 +51,6 @@ if(NEUROSHARD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)  # the Python module (NEUROSHARD_PYTHON)
 
 include(cmake/Install.cmake)

@@ -21,6 +21,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # fixture scripts and the Brian2 comparison
   python3 python3-numpy python3-opencv python3-brian
+  # the Python module and its tests
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
   # fuzzing: clang with libFuzzer
   clang libclang-rt-14-dev
   # multi-process runs

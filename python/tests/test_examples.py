@@ -1,0 +1,32 @@
+"""The Python examples run, and the reference expert gives the C++ example's spike counts."""
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import REFERENCE_EXPERT, SOURCE_DIR, require
+
+EXAMPLES = SOURCE_DIR / "examples" / "python"
+IMAGE = SOURCE_DIR / "data" / "nordland-mini" / "summer" / "images-07460.png"
+
+
+def run_python(script, *args):
+    return subprocess.run([sys.executable, str(EXAMPLES / script), *map(str, args)], check=True,
+                          capture_output=True, text=True, env=os.environ).stdout
+
+
+@pytest.mark.parametrize("image", [IMAGE, SOURCE_DIR / "data" / "nordland-mini" / "winter" / "images-07460.png"])
+def test_reference_expert_same_counts_as_cpp(image):
+    program = require(REFERENCE_EXPERT, "the C++ example reference_expert")
+    cpp = subprocess.run([str(program), str(image)], check=True, capture_output=True, text=True).stdout
+    python = run_python("reference_expert.py", image)
+    assert python == cpp
+    assert "neuron " in python, "the expert fired"
+
+
+def test_training_example_runs():
+    out = run_python("train_diehl_cook.py", "--data", SOURCE_DIR / "data" / "nordland-mini", "--places", 6,
+                     "--every", 1, "--epochs", 1, "--neurons", 12)
+    assert "6 training presentations" in out
+    assert "winter (the same places)" in out
