@@ -14,6 +14,9 @@ set(environment
 if(TARGET reference_expert)
   list(APPEND environment "NEUROSHARD_REFERENCE_EXPERT=$<TARGET_FILE:reference_expert>")
 endif()
+if(TARGET python_presentation_speed)
+  list(APPEND environment "NEUROSHARD_PRESENTATION_SPEED=$<TARGET_FILE:python_presentation_speed>")
+endif()
 
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test ${tests})

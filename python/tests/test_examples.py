@@ -5,7 +5,10 @@ import sys
 
 import pytest
 
-from conftest import REFERENCE_EXPERT, SOURCE_DIR, require
+from conftest import PRESENTATION_SPEED, REFERENCE_EXPERT, SOURCE_DIR, require
+
+sys.path.insert(0, str(SOURCE_DIR / "python" / "bench"))
+import presentation_speed  # noqa: E402
 
 EXAMPLES = SOURCE_DIR / "examples" / "python"
 IMAGE = SOURCE_DIR / "data" / "nordland-mini" / "summer" / "images-07460.png"
@@ -23,6 +26,16 @@ def test_reference_expert_same_counts_as_cpp(image):
     python = run_python("reference_expert.py", image)
     assert python == cpp
     assert "neuron " in python, "the expert fired"
+
+
+def test_training_presentations_same_counts_as_cpp():
+    """Presentation after presentation the counts depend on what STDP and theta learned before."""
+    program = require(PRESENTATION_SPEED, "the C++ presentation program")
+    files = sorted((SOURCE_DIR / "data" / "nordland-mini" / "summer").glob("*.png"))[:8]
+    _, cpp = presentation_speed.cpp_round(program, files)
+    _, python = presentation_speed.python_round(files)
+    assert python == cpp
+    assert len(set(cpp)) > 1, "the presentations differ, so the comparison sees learning"
 
 
 def test_training_example_runs():
