@@ -3,12 +3,11 @@
 // input weights, 350 ms of image, 150 ms of rest, STDP on), timed one by one. The Python side
 // runs the same network with the same weights and seed, so both do the same work spike for spike.
 // Usage: presentation_speed IMAGE.png...   Prints "presentation <seconds> <excitatory spikes>".
+#include <chrono>
+#include <cstdio>
 #include <neuroshard/models/all.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <chrono>
-#include <cstdio>
 #include <vector>
 
 using namespace neuroshard;

@@ -8,7 +8,8 @@ construction. The two alternate round by round, so that a change of the machine'
 both, and their spike counts must agree presentation by presentation (the same work was done).
 
 Usage (Debian's python3, PYTHONPATH=build/release/python):
-  presentation_speed.py [--images N] [--first K] [--rounds R] [--program build/release/python/bench/python_presentation_speed]
+  presentation_speed.py [--images N] [--first K] [--rounds R]
+                        [--program build/release/python/bench/python_presentation_speed]
 """
 import argparse
 import pathlib
@@ -56,7 +57,8 @@ def cpp_round(program, files):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--images", type=int, default=20)
-    parser.add_argument("--first", type=int, default=500, help="the first image (the traverse starts with black frames)")
+    parser.add_argument("--first", type=int, default=500,
+                        help="the first image (the traverse starts with black frames)")
     parser.add_argument("--rounds", type=int, default=6)
     parser.add_argument("--data", type=pathlib.Path, default=ROOT.parent / "shared" / "data" / "nordland" / "summer")
     parser.add_argument("--program", type=pathlib.Path,

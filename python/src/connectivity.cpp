@@ -35,9 +35,10 @@ py::array_t<float> dense_copy(const SynapseMatrix& m) {
     for (std::uint32_t k = m.row_begin(s); k < m.row_end(s); ++k) {
       const std::size_t at = std::size_t{s} * m.targets() + m.target(k);
       if (seen[at]++)
-        fail_parameter("the synapse matrix holds more than one synapse from source {} to target {}: it has no sources x "
-                       "targets form (read its weights, target_ids and source_ids instead)",
-                       s, m.target(k));
+        fail_parameter(
+            "the synapse matrix holds more than one synapse from source {} to target {}: it has no sources x "
+            "targets form (read its weights, target_ids and source_ids instead)",
+            s, m.target(k));
       out[at] = w[k];
     }
   return dense;
@@ -68,7 +69,8 @@ py::array_t<Index> source_ids(const SynapseMatrix& m) {
 py::array weights_of(const SynapseMatrix& m, py::handle owner) {
   if (m.dense_rows()) {
     auto w = const_cast<SynapseMatrix&>(m).weights();
-    return py::array_t<float>({m.sources(), m.targets()}, {m.targets() * sizeof(float), sizeof(float)}, w.data(), owner);
+    return py::array_t<float>({m.sources(), m.targets()}, {m.targets() * sizeof(float), sizeof(float)}, w.data(),
+                              owner);
   }
   py::array copy = dense_copy(m);
   make_read_only(copy);
@@ -78,7 +80,8 @@ py::array weights_of(const SynapseMatrix& m, py::handle owner) {
 template <class Projection>
 void bind_matrix_projection(py::module_& m, const char* name, const char* doc) {
   py::class_<Projection, ProjectionBase>(m, name, doc)
-      .def_property_readonly("matrix", py::overload_cast<>(&Projection::matrix), py::return_value_policy::reference_internal)
+      .def_property_readonly("matrix", py::overload_cast<>(&Projection::matrix),
+                             py::return_value_policy::reference_internal)
       .def_property_readonly_static("plastic", [](py::object) { return Projection::plastic; })
       .def(
           "weights", [](py::object self) { return weights_of(self.cast<Projection&>().matrix(), self); },
@@ -115,7 +118,8 @@ ProjectionBase& connect_uniform(Partition& partition, PopulationBase& source, Po
 
 ProjectionBase& connect(Partition& partition, PopulationBase& source, PopulationBase& target, std::string_view port,
                         py::handle spec, py::handle rule) {
-  if (py::isinstance<Dense>(spec)) return connect_matrix(partition, source, target, port, spec.cast<const Dense&>(), rule);
+  if (py::isinstance<Dense>(spec))
+    return connect_matrix(partition, source, target, port, spec.cast<const Dense&>(), rule);
   if (py::isinstance<Sparse>(spec))
     return connect_matrix(partition, source, target, port, spec.cast<const Sparse&>(), rule);
   if (py::isinstance<OneToOne>(spec))
@@ -156,18 +160,23 @@ void bind_connectivity(py::module_& m) {
       .def_readwrite("delay_ms", &Sparse::delay_ms);
 
   py::class_<OneToOne>(m, "OneToOne", "Source i to target i, one weight for all")
-      .def(py::init([](float weight, double delay_ms) { return OneToOne{weight, delay_ms}; }), py::arg("weight"),
-           py::arg("delay_ms") = 0.0)
+      .def(py::init([](float weight, double delay_ms) {
+             return OneToOne{weight, delay_ms};
+           }),
+           py::arg("weight"), py::arg("delay_ms") = 0.0)
       .def_readwrite("weight", &OneToOne::weight)
       .def_readwrite("delay_ms", &OneToOne::delay_ms);
 
   py::class_<AllToAllButSelf>(m, "AllToAllButSelf", "Source i to every target j != i, one weight for all")
-      .def(py::init([](float weight, double delay_ms) { return AllToAllButSelf{weight, delay_ms}; }), py::arg("weight"),
-           py::arg("delay_ms") = 0.0)
+      .def(py::init([](float weight, double delay_ms) {
+             return AllToAllButSelf{weight, delay_ms};
+           }),
+           py::arg("weight"), py::arg("delay_ms") = 0.0)
       .def_readwrite("weight", &AllToAllButSelf::weight)
       .def_readwrite("delay_ms", &AllToAllButSelf::delay_ms);
 
-  py::class_<StaticWeights>(m, "StaticWeights", "The rule of a projection whose weights never change").def(py::init<>());
+  py::class_<StaticWeights>(m, "StaticWeights", "The rule of a projection whose weights never change")
+      .def(py::init<>());
 
   py::class_<TraceStdp>(m, "TraceStdp", "Trace-based STDP as in the reference implementation")
       .def(py::init([](const py::kwargs& parameters) {
@@ -201,7 +210,8 @@ void bind_connectivity(py::module_& m) {
       .def("to_dense", &dense_copy, "The weights as a new sources x targets array (absent synapses read 0)")
       .def("set_dense", &set_dense, py::arg("weights"), "Sets every synapse's weight from a sources x targets array")
       .def(
-          "incoming_sum", [](const SynapseMatrix& matrix, Index target) {
+          "incoming_sum",
+          [](const SynapseMatrix& matrix, Index target) {
             if (target >= matrix.targets())
               fail_parameter("incoming_sum: target {} out of range, expected < {}", target, matrix.targets());
             return incoming_sum(matrix, target);
@@ -219,9 +229,10 @@ void bind_connectivity(py::module_& m) {
         return fmt::format("<neuroshard.Projection {} -> {}.{}: {} synapses>", p.source().name(), p.target().name(),
                            p.port(), p.synapse_count());
       });
-  bind_matrix_projection<MatrixProjection<>>(m, "MatrixProjection", "A projection over a synapse matrix, static weights");
-  bind_matrix_projection<MatrixProjection<TraceStdp>>(m, "TraceStdpProjection",
-                                                      "A projection over a synapse matrix, weights learned by trace STDP");
+  bind_matrix_projection<MatrixProjection<>>(m, "MatrixProjection",
+                                             "A projection over a synapse matrix, static weights");
+  bind_matrix_projection<MatrixProjection<TraceStdp>>(
+      m, "TraceStdpProjection", "A projection over a synapse matrix, weights learned by trace STDP");
 
   m.def(
       "normalise_incoming",

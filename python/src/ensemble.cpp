@@ -1,7 +1,6 @@
 // The place-recognition layer: protocol configurations, the staged pipeline, trained experts and
 // what makes and answers them (training, the record and query passes, pre-processing).
 #include <pybind11/eigen.h>
-#include <pybind11/functional.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -33,8 +32,9 @@ constexpr std::size_t kPixels = std::size_t(kPlaceSide) * kPlaceSide;
 // (n, 28, 28), (n, 784), one (28, 28) image); `what` names the argument in errors.
 std::vector<PlaceImage> images_from(const ImageArray& array, const char* what) {
   const auto size = static_cast<std::size_t>(array.size());
-  if (size == 0 || size % kPixels != 0 || (array.ndim() >= 1 && array.shape(array.ndim() - 1) != kPlaceSide &&
-                                           array.shape(array.ndim() - 1) != py::ssize_t(kPixels)))
+  if (size == 0 || size % kPixels != 0 ||
+      (array.ndim() >= 1 && array.shape(array.ndim() - 1) != kPlaceSide &&
+       array.shape(array.ndim() - 1) != py::ssize_t(kPixels)))
     fail_parameter("{} must hold {} x {} images (shape (n, {}, {}) or (n, {})), got an array of shape {}", what,
                    kPlaceSide, kPlaceSide, kPlaceSide, kPlaceSide, kPixels, std::string(py::str(array.attr("shape"))));
   std::vector<PlaceImage> images(size / kPixels);
@@ -68,11 +68,12 @@ class Pipeline {
  public:
   Pipeline(ProtocolConfig config, fs::path out, py::object progress, std::optional<fs::path> experts)
       : run_(std::move(progress)),
-        pipeline_(std::move(config), std::move(out),
-                  [run = run_](const std::string& stage, std::size_t done, std::size_t total) {
-                    run.report(stage, done, total);
-                  },
-                  experts.value_or(fs::path())) {}
+        pipeline_(
+            std::move(config), std::move(out),
+            [run = run_](const std::string& stage, std::size_t done, std::size_t total) {
+              run.report(stage, done, total);
+            },
+            experts.value_or(fs::path())) {}
 
   void stage(void (VprPipeline::*call)()) {
     run_.run([&] { (pipeline_.*call)(); });
@@ -137,13 +138,17 @@ void bind_configs(py::module_& m) {
       .def_readwrite("assignment_epochs", &ExpertConfig::assignment_epochs)
       .def_readwrite("normalisation_total", &ExpertConfig::normalisation_total)
       .def_readwrite("theta_test_mv", &ExpertConfig::theta_test_mv)
-      .def_property_readonly("input_coding", [](const ExpertConfig& c) { return std::string(to_string(c.input_coding)); })
-      .def_property_readonly("input_delays", [](const ExpertConfig& c) { return std::string(to_string(c.input_delays)); })
-      .def_property_readonly("training_rule", [](const ExpertConfig& c) { return std::string(to_string(c.training_rule)); })
+      .def_property_readonly("input_coding",
+                             [](const ExpertConfig& c) { return std::string(to_string(c.input_coding)); })
+      .def_property_readonly("input_delays",
+                             [](const ExpertConfig& c) { return std::string(to_string(c.input_delays)); })
+      .def_property_readonly("training_rule",
+                             [](const ExpertConfig& c) { return std::string(to_string(c.training_rule)); })
       .def_property_readonly("rest_integration",
                              [](const ExpertConfig& c) { return std::string(to_string(c.rest_integration)); })
       .def_property_readonly("query_mode", [](const ExpertConfig& c) { return std::string(to_string(c.query.mode)); })
-      .def_property_readonly("theta_at_test", [](const ExpertConfig& c) { return std::string(to_string(c.theta_at_test)); })
+      .def_property_readonly("theta_at_test",
+                             [](const ExpertConfig& c) { return std::string(to_string(c.theta_at_test)); })
       .def_property_readonly("input_gain", [](const ExpertConfig& c) { return copy<float>(c.input_gain); })
       .def("training_hash", &ExpertConfig::training_hash)
       .def("hash", &ExpertConfig::hash)
@@ -168,10 +173,13 @@ void bind_configs(py::module_& m) {
       .def_readwrite("seed", &ProtocolConfig::seed)
       .def_readwrite("threads", &ProtocolConfig::threads, "Worker threads (0: every hardware thread)")
       .def_property_readonly("data_root", [](const ProtocolConfig& c) { return c.data_root; })
-      .def_property_readonly("calibration", [](const ProtocolConfig& c) { return py::make_tuple(c.calibration.first, c.calibration.last); },
-                             "(first, last): the calibration block's places [first, last)")
-      .def_property_readonly("test", [](const ProtocolConfig& c) { return py::make_tuple(c.test.first, c.test.last); },
-                             "(first, last): the test block's places [first, last)")
+      .def_property_readonly(
+          "calibration",
+          [](const ProtocolConfig& c) { return py::make_tuple(c.calibration.first, c.calibration.last); },
+          "(first, last): the calibration block's places [first, last)")
+      .def_property_readonly(
+          "test", [](const ProtocolConfig& c) { return py::make_tuple(c.test.first, c.test.last); },
+          "(first, last): the test block's places [first, last)")
       .def_readonly("block_size", &ProtocolConfig::block_size)
       .def_readonly("tolerance", &ProtocolConfig::tolerance)
       .def_readwrite("expert", &ProtocolConfig::expert)
@@ -202,8 +210,10 @@ void bind_experts(py::module_& m) {
       .def_readwrite("places", &ExpertModel::places)
       .def_readwrite("seed", &ExpertModel::seed)
       .def_readwrite("config_hash", &ExpertModel::config_hash)
-      .def_readwrite("weights", &ExpertModel::weights, "inputs x excitatory (float32), a view")
-      .def_readwrite("delays_ms", &ExpertModel::delays_ms, "inputs x excitatory (float32), a view")
+      .def_readwrite("weights", &ExpertModel::weights,
+                     "inputs x excitatory (float32), a read-only view; assign an array to change it")
+      .def_readwrite("delays_ms", &ExpertModel::delays_ms,
+                     "inputs x excitatory (float32), a read-only view; assign an array to change it")
       .def_property(
           "theta_mv", [](const ExpertModel& e) { return copy<float>(e.theta_mv); },
           [](ExpertModel& e, const std::vector<float>& theta) { e.theta_mv = theta; }, "Per excitatory neuron, a copy")
@@ -215,29 +225,34 @@ void bind_experts(py::module_& m) {
   m.def("load_expert", &load_expert, py::arg("file"), py::arg("config_hash") = 0,
         "Loads a trained expert (.nsx); a non-zero config_hash must match the one it was trained with");
   m.def("save_expert", &save_expert, py::arg("file"), py::arg("model"));
-  m.def("initial_expert", &initial_expert, py::arg("config"), py::arg("seed"), py::arg("block"),
-        py::arg("first_place"), py::arg("places"), "Random initial weights and delays, keyed by (seed, block)");
+  m.def("initial_expert", &initial_expert, py::arg("config"), py::arg("seed"), py::arg("block"), py::arg("first_place"),
+        py::arg("places"), "Random initial weights and delays, keyed by (seed, block)");
   m.def("test_time_model", &test_time_model, py::arg("config"), py::arg("model"),
         "The model as it answers queries under the configuration's test-time variant");
   m.def("train_expert", &trained, py::arg("config"), py::arg("initial"), py::arg("references"),
         py::arg("progress") = py::none(),
         "Trains an expert on its places: references holds one (places, 28, 28) uint8 array per reference traverse; "
         "progress(stage, done, total) is called after every presentation");
-  m.def("respond", &responded, py::arg("config"), py::arg("model"), py::arg("images"), py::arg("pass_") = Pass::Query,
-        py::arg("progress") = py::none(),
-        "Shows an expert the images (n, 28, 28) in turn, learning off; returns (counts, first_spikes), images x neurons");
+  m.def(
+      "respond", &responded, py::arg("config"), py::arg("model"), py::arg("images"), py::arg("pass_") = Pass::Query,
+      py::arg("progress") = py::none(),
+      "Shows an expert the images (n, 28, 28) in turn, learning off; returns (counts, first_spikes), images x neurons");
   m.def("presentation_steps", &presentation_steps, py::arg("config"), py::arg("pass_"));
 
   m.def(
       "preprocess_image", [](const fs::path& file) { return image_array(preprocess_image(file)); }, py::arg("file"),
       "Reads an image file as the pipeline does: 28 x 28 grey, patch-normalised, 8 bits");
   m.def(
-      "rates_hz", [](const ImageArray& image, double intensity) { return copy<float>(rates_hz(image_from(image), intensity)); },
+      "rates_hz",
+      [](const ImageArray& image, double intensity) { return copy<float>(rates_hz(image_from(image), intensity)); },
       py::arg("image"), py::arg("intensity") = 4.0, "Poisson rate of every input: pixel / intensity Hz");
   m.def(
       "input_rates",
-      [](const ImageArray& image, const ExpertConfig& config) { return copy<float>(input_rates(image_from(image), config)); },
-      py::arg("image"), py::arg("config"), "The input rates (Hz) of an image under the configuration's input coding and gain");
+      [](const ImageArray& image, const ExpertConfig& config) {
+        return copy<float>(input_rates(image_from(image), config));
+      },
+      py::arg("image"), py::arg("config"),
+      "The input rates (Hz) of an image under the configuration's input coding and gain");
 }
 
 void bind_pipeline(py::module_& m) {
@@ -252,7 +267,8 @@ void bind_pipeline(py::module_& m) {
       .def("record", [](Pipeline& p) { p.stage(&VprPipeline::record); })
       .def("calibrate", [](Pipeline& p) { p.stage(&VprPipeline::calibrate); })
       .def("evaluate", [](Pipeline& p) { p.stage(&VprPipeline::evaluate); })
-      .def("run", [](Pipeline& p) { p.stage(&VprPipeline::run); }, "Every stage in order")
+      .def(
+          "run", [](Pipeline& p) { p.stage(&VprPipeline::run); }, "Every stage in order")
       .def_property_readonly(
           "config", [](Pipeline& p) { return p.pipeline().config(); }, "A copy of the protocol configuration")
       .def_property_readonly("theta_h", [](Pipeline& p) { return p.pipeline().theta_h(); })

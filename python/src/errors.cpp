@@ -2,11 +2,8 @@
 // Python counterpart under neuroshard (Error, ParameterError, DataError, ConfigError,
 // ModelFileError, ProfileError); a parameter error is also a ValueError, the Python convention
 // for a value out of its domain.
-#include "neuroshard/core/error.hpp"
-
-#include <Python.h>
-
 #include "bindings.hpp"
+#include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
@@ -34,10 +31,13 @@ void bind_errors(py::module_& m) {
   error = exception_class(m, "Error", PyExc_RuntimeError, "An error raised by neuroshard.");
   parameter = exception_class(m, "ParameterError", py::make_tuple(error, py::handle(PyExc_ValueError)),
                               "A model, projection or run was given a value outside its domain.");
-  data = exception_class(m, "DataError", error, "Place-recognition data (images, traverses, lists) that cannot be used.");
-  config = exception_class(m, "ConfigError", data, "A protocol configuration that is invalid; the message names the field.");
-  model_file = exception_class(m, "ModelFileError", data,
-                               "A trained-expert or counts file that is corrupt, truncated or of another configuration.");
+  data =
+      exception_class(m, "DataError", error, "Place-recognition data (images, traverses, lists) that cannot be used.");
+  config =
+      exception_class(m, "ConfigError", data, "A protocol configuration that is invalid; the message names the field.");
+  model_file =
+      exception_class(m, "ModelFileError", data,
+                      "A trained-expert or counts file that is corrupt, truncated or of another configuration.");
   profile = exception_class(m, "ProfileError", error, "A chip resource profile that is malformed.");
 
   py::register_exception_translator([](std::exception_ptr thrown) {

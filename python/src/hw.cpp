@@ -86,8 +86,9 @@ void bind_hw(py::module_& m) {
   py::class_<hw::HardwareReport>(m, "HardwareReport", "Compiled experts: every form of each, and their allocation")
       .def_readonly("profile", &hw::HardwareReport::profile)
       .def_property_readonly("experts", [](const hw::HardwareReport& r) { return r.experts.size(); })
-      .def("to_dict", [](const hw::HardwareReport& r) { return to_python(r.to_json()); },
-           "The report as the command line's hardware_report.json holds it")
+      .def(
+          "to_dict", [](const hw::HardwareReport& r) { return to_python(r.to_json()); },
+          "The report as the command line's hardware_report.json holds it")
       .def(
           "to_json", [](const hw::HardwareReport& r, int indent) { return r.to_json().dump(indent); },
           py::arg("indent") = 2)

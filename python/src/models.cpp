@@ -20,8 +20,8 @@ std::string_view to_name(Integration value) { return value == Integration::Euler
 std::string_view to_name(PreTermSign value) { return value == PreTermSign::Potentiate ? "potentiate" : "depress"; }
 
 double number_from(py::handle value, std::string_view owner, std::string_view field) {
-  if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
-                                            py::hasattr(value, "__float__")))
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) || py::hasattr(value, "__float__")))
     fail_parameter("{}: parameter {} must be a number, got {} ({})", owner, field,
                    std::string(py::str(py::repr(value))), std::string(py::str(value.get_type().attr("__name__"))));
   return value.cast<double>();
@@ -210,7 +210,8 @@ void bind_spike_list(py::module_& m) {
     }
     const auto n = times ? times.size() : 0, n_sources = sources ? sources.size() : 0;
     if (n != n_sources)
-      fail_parameter("{}: times_ms has {} values and sources {}; give one source per spike time", M::name, n, n_sources);
+      fail_parameter("{}: times_ms has {} values and sources {}; give one source per spike time", M::name, n,
+                     n_sources);
     for (py::ssize_t k = 0; k < n; ++k) {
       const std::int64_t source = sources.at(k);
       if (source < 0 || static_cast<std::size_t>(source) >= size)
@@ -227,9 +228,10 @@ PopulationBase& add_population(Partition& partition, py::handle model, std::stri
                                const py::dict& parameters) {
   const auto it = adders().find(model.ptr());
   if (it == adders().end())
-    fail_parameter("add_population: model must be one of PoissonSource, LifCondAdaptive, LifCond, LifCurr, "
-                   "SpikeListSource, got {}",
-                   std::string(py::str(py::repr(model))));
+    fail_parameter(
+        "add_population: model must be one of PoissonSource, LifCondAdaptive, LifCond, LifCurr, "
+        "SpikeListSource, got {}",
+        std::string(py::str(py::repr(model))));
   return it->second(partition, std::move(name), size, parameters);
 }
 

@@ -11,7 +11,8 @@ PYBIND11_MODULE(_neuroshard, m) {
   bind_models(m);
   bind_connectivity(m);
   bind_partition(m);
-  auto ensemble = m.def_submodule("ensemble", "Place recognition: protocol configurations, the pipeline, trained experts");
+  auto ensemble =
+      m.def_submodule("ensemble", "Place recognition: protocol configurations, the pipeline, trained experts");
   bind_ensemble(ensemble);
   auto hw = m.def_submodule("hw", "The fixed-point hardware layer: chip profiles, compilation of experts");
   bind_hw(hw);

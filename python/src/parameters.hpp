@@ -31,14 +31,22 @@ template <>
 struct ParameterTable<models::LifCondAdaptive::Parameters> {
   using P = models::LifCondAdaptive::Parameters;
   static constexpr std::array<Field<P>, 17> fields{{
-      {"e_rest_mv", &P::e_rest_mv},         {"v_reset_mv", &P::v_reset_mv},
-      {"v_thresh_mv", &P::v_thresh_mv},     {"theta_offset_mv", &P::theta_offset_mv},
-      {"e_exc_mv", &P::e_exc_mv},           {"e_inh_mv", &P::e_inh_mv},
-      {"tau_m_ms", &P::tau_m_ms},           {"tau_ge_ms", &P::tau_ge_ms},
-      {"tau_gi_ms", &P::tau_gi_ms},         {"refractory_ms", &P::refractory_ms},
-      {"v_init_mv", &P::v_init_mv},         {"theta_init_mv", &P::theta_init_mv},
-      {"theta_plus_mv", &P::theta_plus_mv}, {"tau_theta_ms", &P::tau_theta_ms},
-      {"timer_rate", &P::timer_rate},       {"timer_threshold_ms", &P::timer_threshold_ms},
+      {"e_rest_mv", &P::e_rest_mv},
+      {"v_reset_mv", &P::v_reset_mv},
+      {"v_thresh_mv", &P::v_thresh_mv},
+      {"theta_offset_mv", &P::theta_offset_mv},
+      {"e_exc_mv", &P::e_exc_mv},
+      {"e_inh_mv", &P::e_inh_mv},
+      {"tau_m_ms", &P::tau_m_ms},
+      {"tau_ge_ms", &P::tau_ge_ms},
+      {"tau_gi_ms", &P::tau_gi_ms},
+      {"refractory_ms", &P::refractory_ms},
+      {"v_init_mv", &P::v_init_mv},
+      {"theta_init_mv", &P::theta_init_mv},
+      {"theta_plus_mv", &P::theta_plus_mv},
+      {"tau_theta_ms", &P::tau_theta_ms},
+      {"timer_rate", &P::timer_rate},
+      {"timer_threshold_ms", &P::timer_threshold_ms},
       {"conductances", &P::conductances},
   }};
 };
@@ -124,8 +132,7 @@ void apply(P& p, const py::dict& values, std::string_view owner) {
     const Field<P>* field = nullptr;
     for (const auto& f : ParameterTable<P>::fields)
       if (name == f.name) field = &f;
-    if (!field)
-      fail_parameter("{} has no parameter '{}'; expected one of: {}", owner, name, parameter_names<P>());
+    if (!field) fail_parameter("{} has no parameter '{}'; expected one of: {}", owner, name, parameter_names<P>());
     std::visit(
         [&](auto member) {
           using T = std::remove_reference_t<decltype(p.*member)>;

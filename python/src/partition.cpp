@@ -29,7 +29,8 @@ void bind_monitors(py::module_& m) {
                                 "Each neuron's first spike since the last restart(from_step), in steps from from_step, "
                                 "or NO_SPIKE (-1)")
       .def_property_readonly(
-          "first_spikes", [](py::object self) { return view(self.cast<const FirstSpikeMonitor&>().first_spikes(), self); },
+          "first_spikes",
+          [](py::object self) { return view(self.cast<const FirstSpikeMonitor&>().first_spikes(), self); },
           "The steps, a read-only view that follows the simulation")
       .def("restart", &FirstSpikeMonitor::restart, py::arg("from_step"))
       .def_property_readonly_static("NO_SPIKE", [](py::object) { return FirstSpikeMonitor::kNoSpike; });
@@ -51,8 +52,7 @@ void bind_monitors(py::module_& m) {
       .def("__len__", [](const SpikeRasterMonitor& monitor) { return monitor.events().size(); })
       .def("clear", &SpikeRasterMonitor::clear);
 
-  py::class_<StateTraceMonitor>(m, "StateTraceMonitor",
-                                "One variable of chosen neurons at the end of every step")
+  py::class_<StateTraceMonitor>(m, "StateTraceMonitor", "One variable of chosen neurons at the end of every step")
       .def(
           "samples",
           [](const StateTraceMonitor& monitor) {
@@ -77,11 +77,12 @@ void bind_partition(py::module_& m) {
 
   py::class_<Partition>(m, "Partition",
                         "An isolated sub-network: populations, projections, spike queues, a random stream, monitors")
-      .def(py::init([](double dt_ms, std::uint64_t seed, std::uint64_t key, double max_delay_ms, bool flush_subnormals) {
-             return std::make_unique<Partition>(partition_config(dt_ms, seed, key, max_delay_ms, flush_subnormals));
-           }),
-           py::arg("dt_ms") = 0.1, py::arg("seed") = 0, py::kw_only(), py::arg("key") = 0, py::arg("max_delay_ms") = 25.0,
-           py::arg("flush_subnormals") = false)
+      .def(
+          py::init([](double dt_ms, std::uint64_t seed, std::uint64_t key, double max_delay_ms, bool flush_subnormals) {
+            return std::make_unique<Partition>(partition_config(dt_ms, seed, key, max_delay_ms, flush_subnormals));
+          }),
+          py::arg("dt_ms") = 0.1, py::arg("seed") = 0, py::kw_only(), py::arg("key") = 0,
+          py::arg("max_delay_ms") = 25.0, py::arg("flush_subnormals") = false)
       .def_property_readonly("dt_ms", [](const Partition& p) { return p.config().dt_ms; })
       .def_property_readonly("seed", [](const Partition& p) { return p.config().seed; })
       .def_property_readonly("key", [](const Partition& p) { return p.config().key; })
@@ -114,26 +115,25 @@ void bind_partition(py::module_& m) {
       .def("run_steps", &Partition::run_steps, py::arg("steps"), py::call_guard<py::gil_scoped_release>())
       .def("run", &Partition::run, py::arg("duration_ms"), py::call_guard<py::gil_scoped_release>(),
            "Advances by duration_ms (rounded to whole steps)")
-      .def("run_steps_relaxed", &Partition::run_steps_relaxed, py::arg("steps"), py::call_guard<py::gil_scoped_release>())
+      .def("run_steps_relaxed", &Partition::run_steps_relaxed, py::arg("steps"),
+           py::call_guard<py::gil_scoped_release>())
       .def("run_relaxed", &Partition::run_relaxed, py::arg("duration_ms"), py::call_guard<py::gil_scoped_release>(),
            "Like run, with quiet stretches advanced in closed form; returns the steps so advanced")
       .def("population", &Partition::population, py::arg("name"), kOwned)
-      .def_property_readonly(
-          "populations",
-          [](py::object self) {
-            py::list list;
-            for (const auto& p : self.cast<const Partition&>().populations())
-              list.append(py::cast(p.get(), kOwned, self));
-            return list;
-          })
-      .def_property_readonly(
-          "projections",
-          [](py::object self) {
-            py::list list;
-            for (const auto& p : self.cast<const Partition&>().projections())
-              list.append(py::cast(p.get(), kOwned, self));
-            return list;
-          })
+      .def_property_readonly("populations",
+                             [](py::object self) {
+                               py::list list;
+                               for (const auto& p : self.cast<const Partition&>().populations())
+                                 list.append(py::cast(p.get(), kOwned, self));
+                               return list;
+                             })
+      .def_property_readonly("projections",
+                             [](py::object self) {
+                               py::list list;
+                               for (const auto& p : self.cast<const Partition&>().projections())
+                                 list.append(py::cast(p.get(), kOwned, self));
+                               return list;
+                             })
       .def("synaptic_events", &Partition::synaptic_events)
       .def("__repr__", [](const Partition& p) {
         return fmt::format("<neuroshard.Partition dt_ms={} seed={} key={}: {} populations, {} projections, step {}>",

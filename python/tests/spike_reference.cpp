@@ -3,10 +3,9 @@
 // every spike and the learned weights, which test_same_spikes.py compares with the same network
 // built and run from Python. Every input value is a multiple of a power of two, exact in float,
 // so both sides start from the same bits. Usage: spike_reference SEED
-#include <neuroshard/models/all.hpp>
-
 #include <cstdio>
 #include <cstdlib>
+#include <neuroshard/models/all.hpp>
 #include <vector>
 
 using namespace neuroshard;

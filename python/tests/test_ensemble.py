@@ -1,6 +1,11 @@
 """The place-recognition pipeline from Python: configurations, stages with progress, results,
 trained experts loaded into a Partition that answers as the pipeline's own network does."""
 import json
+import os
+import signal
+import subprocess
+import sys
+import threading
 
 import numpy as np
 import pytest
@@ -45,7 +50,7 @@ def tiny_config():
 def finished_run(tiny_config, tmp_path_factory):
     out = tmp_path_factory.mktemp("tiny-run")
     reports = []
-    pipeline = ensemble.VprPipeline(tiny_config, out, progress=lambda stage, done, total: reports.append((stage, done, total)))
+    pipeline = ensemble.VprPipeline(tiny_config, out, progress=lambda *report: reports.append(report))
     pipeline.run()
     return pipeline, out, reports
 
@@ -104,6 +109,45 @@ def test_progress_exception_stops_the_stage(tiny_config, tmp_path):
     pipeline = ensemble.VprPipeline(tiny_config, tmp_path, progress=stop)
     with pytest.raises(RuntimeError, match="stopped by the test"):
         pipeline.train()
+
+
+INTERRUPTED = """
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)
+from neuroshard import ensemble
+config = ensemble.parse_protocol_config(sys.argv[1], "toml", "tiny.toml", "/")
+config.expert.epochs = 1000  # far longer than the test waits
+def progress(stage, done, total):
+    if done == 1:
+        print("started", flush=True)
+try:
+    ensemble.VprPipeline(config, sys.argv[2], progress=progress).train()
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted")
+"""
+
+
+def test_ctrl_c_stops_a_stage_with_keyboard_interrupt(tmp_path):
+    text = TINY.format(root=SOURCE_DIR / "data")
+    child = subprocess.Popen([sys.executable, "-c", INTERRUPTED, text, str(tmp_path)], stdout=subprocess.PIPE,
+                             stderr=subprocess.DEVNULL, text=True, env=os.environ)
+    def next_word():  # the pipeline's log lines go to the same output
+        for line in child.stdout:
+            if not line.startswith("["):
+                return line.strip()
+        return None
+
+    watchdog = threading.Timer(120, child.kill)  # a stop that does not come fails the test, not hangs it
+    watchdog.start()
+    try:
+        assert next_word() == "started"
+        child.send_signal(signal.SIGINT)
+        assert next_word() == "interrupted"
+        assert child.wait(timeout=60) == 0
+    finally:
+        watchdog.cancel()
+        child.kill()
 
 
 def test_expert_file_into_a_partition_answers_as_the_pipeline(finished_run, tiny_config):

@@ -23,10 +23,11 @@ def test_installed_package_imports(tmp_path):
     build = require(BUILD_DIR, "the build tree")
     prefix = tmp_path / "prefix"
     # The package's own component: the rest of the tree is the installed C++ package's test.
-    install = subprocess.run(["cmake", "--install", str(build), "--prefix", str(prefix), "--component", "python"],
+    cmake = os.environ.get("NEUROSHARD_CMAKE", "cmake")
+    install = subprocess.run([cmake, "--install", str(build), "--prefix", str(prefix), "--component", "python"],
                              capture_output=True, text=True)
     assert install.returncode == 0, f"cmake --install failed:\n{install.stderr[-2000:]}"
-    site = prefix / os.environ.get("NEUROSHARD_PYTHON_INSTALL_DIR", "lib/python3/dist-packages")
+    site = prefix / os.environ["NEUROSHARD_PYTHON_INSTALL_DIR"]
     assert (site / "neuroshard" / "__init__.py").exists()
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONPATH"] = str(site)
