@@ -44,5 +44,5 @@ def compile(experts, config, profile="loihi1", weight_bits=8, thresholds="cluste
         if not files:
             raise DataError(f"{folder}: holds no trained expert (expert-NNNN.nsx)")
         experts = [load_expert(str(f), expert_config.training_hash()) for f in files]
-    return _hw.compile(list(experts), expert_config, profile, weight_bits, thresholds, placement)
+    return _hw.compile(list(experts), expert_config, str(profile), weight_bits, thresholds, placement)
 
