@@ -28,6 +28,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(xtensor 0.24 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(models)

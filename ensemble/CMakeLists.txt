@@ -24,7 +24,9 @@ neuroshard_library(ensemble
   SOURCES ${ENSEMBLE_SOURCES}
   PUBLIC_DEPENDS neuroshard::models nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
-                  ${ENSEMBLE_MPI})
+                  ${ENSEMBLE_MPI}
+                  # .npy files (npy_file.cpp): header-only and compiled in, so not asked of the package's users
+                  $<BUILD_INTERFACE:xtensor>)
 # Pre-processing reproduces numpy's float64 arithmetic bit for bit: no fused multiply-add there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/preprocess.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")

@@ -16,7 +16,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   # libraries
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libopencv-dev nlohmann-json3-dev
-  libcli11-dev libtomlplusplus-dev
+  libcli11-dev libtomlplusplus-dev libxtensor-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fixture scripts and the Brian2 comparison

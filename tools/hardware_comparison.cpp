@@ -186,7 +186,7 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
 
   for (std::size_t b = 0; b < runs.size(); ++b) {
     BackendAnswers a{runs[b].backend, runs[b].draw,
-                     pipeline.score(method_name(runs[b].backend, runs[b].draw), answers[b], set)};
+                     pipeline.score(method_name(runs[b].backend, runs[b].draw), answers[b], set, options.similarity)};
     double spikes = 0;
     for (const SpikeCounts& counts : answers[b]) spikes += counts.cast<double>().sum();
     a.spikes_per_query = queries ? spikes / double(queries) : 0.0;

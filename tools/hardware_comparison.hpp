@@ -36,6 +36,8 @@ struct ComparisonOptions {
   unsigned threads = 0;
   std::filesystem::path counts_folder;  // per expert and backend answers, kept for resuming
   std::function<void(std::size_t done, std::size_t total)> progress;
+  // Where each backend's similarity matrix and the ground truth go (none when null).
+  ensemble::SimilarityFiles* similarity = nullptr;
 };
 
 struct BackendAnswers {

@@ -114,6 +114,8 @@ void run_compare(const HwOptions& options) {
   comparison_options.energy_queries = options.energy_queries;
   comparison_options.threads = config.threads;
   comparison_options.counts_folder = out / "counts";
+  ensemble::SimilarityFiles similarity(out, "_fixed");
+  comparison_options.similarity = &similarity;
   comparison_options.progress = [progress = interruptible.progress()](std::size_t done, std::size_t total) {
     progress("hardware queries", done, total);
   };

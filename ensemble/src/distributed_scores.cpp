@@ -62,6 +62,40 @@ RankedPlaces gather_ranking(const Communicator& comm, const ScoreBlock& block) {
   return ranked_places_from_records(merged, queries, block.places);
 }
 
+SimilarityMatrix gather_similarity(const Communicator& comm, const ScoreBlock& block, const std::vector<bool>& silent) {
+  // Each rank sends its first place and its columns; rank 0 assembles the whole matrix, whose
+  // float32 form depends on every score (similarity_matrix keeps their order).
+  std::string bytes(sizeof(std::uint64_t), '\0');
+  const std::uint64_t first = block.first_place;
+  std::memcpy(bytes.data(), &first, sizeof first);
+  bytes.append(reinterpret_cast<const char*>(block.columns.data()),
+               static_cast<std::size_t>(block.columns.size()) * sizeof(double));
+  const std::vector<std::string> parts = comm.gather(bytes);
+  if (!comm.is_root()) return {};
+  const Eigen::Index queries = block.columns.rows();
+  const std::size_t column_bytes = static_cast<std::size_t>(queries) * sizeof(double);
+  Eigen::MatrixXd whole(queries, static_cast<Eigen::Index>(block.places));
+  std::vector<bool> covered(block.places, false);
+  for (const std::string& part : parts) {
+    std::uint64_t from = 0;
+    if (part.size() < sizeof from || (column_bytes > 0 && (part.size() - sizeof from) % column_bytes != 0))
+      fail_parameter("similarity: a message of {} bytes does not hold columns of {} queries", part.size(), queries);
+    std::memcpy(&from, part.data(), sizeof from);
+    const std::size_t columns = column_bytes == 0 ? 0 : (part.size() - sizeof from) / column_bytes;
+    if (from + columns > block.places)
+      fail_parameter("similarity: places {}..{} lie outside the {} places", from, from + columns, block.places);
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (covered[from + c]) fail_parameter("similarity: place {} comes from two ranks", from + c);
+      covered[from + c] = true;
+    }
+    if (columns > 0)
+      std::memcpy(whole.col(static_cast<Eigen::Index>(from)).data(), part.data() + sizeof from, columns * column_bytes);
+  }
+  for (std::size_t p = 0; p < block.places; ++p)
+    if (!covered[p]) fail_parameter("similarity: no rank holds place {} of {}", p, block.places);
+  return similarity_matrix(whole, silent);
+}
+
 std::vector<bool> gather_silent(const Communicator& comm, const std::vector<bool>& silent) {
   // One byte a query, 1 when silent; merged by AND.
   const auto both = [](const char* from, char* into, std::size_t count) {

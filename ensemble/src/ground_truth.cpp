@@ -7,6 +7,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/npy_file.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -112,6 +113,60 @@ GroundTruth GroundTruth::from_csv(const std::filesystem::path& file, std::size_t
   if (stream.bad()) fail_data("cannot read ground truth file '{}'", name);
   if (rows != expected_queries) fail_shape(rows, columns);
   return truth;
+}
+
+GroundTruth GroundTruth::from_npy(const std::filesystem::path& file, std::size_t expected_queries,
+                                  std::size_t expected_places) {
+  const std::string name = file.string();
+  const NpyArray array = read_npy_indices(file);
+  std::string shape;
+  for (const std::size_t extent : array.shape) shape += (shape.empty() ? "" : ", ") + std::to_string(extent);
+  if (array.shape.size() == 1) shape += ",";
+  GroundTruth truth;
+  truth.places_ = expected_places;
+  if (array.is_object()) {
+    const bool pairs = array.shape.size() == 2 && array.shape[1] == 2;
+    if (!(pairs || array.shape.size() == 1) || array.shape[0] != expected_queries)
+      fail_data("ground truth file '{}' is an object array of shape ({}), expected ({}, 2) or ({},): one row per query",
+                name, shape, expected_queries, expected_queries);
+    std::vector<std::size_t> row;
+    for (std::size_t q = 0; q < expected_queries; ++q) {
+      const nlohmann::json& places = pairs ? array.objects[2 * q + 1] : array.objects[q];
+      if (pairs && array.objects[2 * q] != nlohmann::json(q))
+        fail_data("ground truth file '{}': row {} starts with query index {}, expected {} (rows in query order)", name, q,
+                  array.objects[2 * q].dump(), q);
+      row.clear();
+      for (const nlohmann::json& place : places.is_array() ? places : nlohmann::json::array({places})) {
+        if (!place.is_number_integer() || place.get<std::int64_t>() < 0 ||
+            place.get<std::int64_t>() >= static_cast<std::int64_t>(expected_places))
+          fail_data("ground truth file '{}': query {} lists place {}, expected a place in 0 .. {}", name, q, place.dump(),
+                    expected_places - 1);
+        row.push_back(place.get<std::size_t>());
+      }
+      truth.append_query(row);
+    }
+    return truth;
+  }
+  if (array.shape.size() != 2 || array.shape[0] != expected_places || array.shape[1] != expected_queries)
+    fail_data("ground truth file '{}' is an array of shape ({}), expected ({}, {}): places x queries", name, shape,
+              expected_places, expected_queries);
+  std::vector<std::vector<std::size_t>> rows(expected_queries);
+  for (std::size_t p = 0; p < expected_places; ++p)
+    for (std::size_t q = 0; q < expected_queries; ++q) {
+      const std::int64_t value = array.integers[p * expected_queries + q];
+      if (value == 1) rows[q].push_back(p);
+      else if (value != 0)
+        fail_data("ground truth file '{}': place {}, query {} holds {}, expected 0 or 1", name, p, q, value);
+    }
+  for (auto& row : rows) truth.append_query(std::move(row));
+  return truth;
+}
+
+std::vector<std::uint8_t> GroundTruth::places_by_queries() const {
+  std::vector<std::uint8_t> matrix(places_ * queries(), 0);
+  for (std::size_t q = 0; q < queries(); ++q)
+    for (const std::size_t p : correct_places(q)) matrix[p * queries() + q] = 1;
+  return matrix;
 }
 
 void GroundTruth::check_query(std::size_t query) const {

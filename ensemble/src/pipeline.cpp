@@ -20,6 +20,7 @@
 #include "neuroshard/ensemble/metrics.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/sad.hpp"
+#include "neuroshard/ensemble/similarity_files.hpp"
 #include "neuroshard/ensemble/stable_hash.hpp"
 #include "neuroshard/ensemble/template_readout.hpp"
 #include "neuroshard/ensemble/training.hpp"
@@ -276,7 +277,8 @@ void VprPipeline::load_data() {
   auto data = std::make_unique<Data>();
   if (config_.truth_file) {
     const fs::path file = config_.truth_file->is_absolute() ? *config_.truth_file : config_.data_root / *config_.truth_file;
-    data->truth_file = GroundTruth::from_csv(file, available, available);
+    data->truth_file = file.extension() == ".npy" ? GroundTruth::from_npy(file, available, available)
+                                                  : GroundTruth::from_csv(file, available, available);
   }
   for (auto& t : traverses) t.files.resize(needed);
   for (const auto& f : traverses.front().files) data->names.push_back(f.filename().string());
@@ -587,8 +589,36 @@ void VprPipeline::evaluate() {
     bool regularised = false;
     int sequence_length = 1;
     bool recommended = false;
+    std::string similarity_file{};   // on rank 0: its similarity matrix, relative to OUT
+    std::vector<bool> reproduces{};  // per truth of the report: the file gives the same answers
   };
   std::vector<Scored> methods;
+  // The report's ground truths, on rank 0: the protocol's tolerance, then the second one reported.
+  struct ReportTruth {
+    std::size_t tolerance;
+    std::string suffix;  // of the method names
+    GroundTruth truth;
+  };
+  std::vector<ReportTruth> truths;
+  if (comm_.is_root()) {
+    truths.push_back({config_.tolerance, "", block_truth(data_->truth_file, config_.test, config_.tolerance)});
+    if (config_.also_tolerance && *config_.also_tolerance != config_.tolerance)
+      truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance),
+                        block_truth(data_->truth_file, config_.test, *config_.also_tolerance)});
+  }
+  // Every method's whole score matrix goes to OUT/similarity/ as soon as it is made (one at a
+  // time on rank 0), with whether its float32 scores give the method's answers.
+  SimilarityFiles similarity_files(out_);
+  const auto write_similarity = [&](Scored& scored, const SimilarityMatrix& similarity) {
+    scored.similarity_file = similarity_files.write(scored.method, similarity);
+    for (const ReportTruth& t : truths)
+      scored.reproduces.push_back(same_answers(evaluate_similarity(similarity, t.truth),
+                                               ensemble::evaluate(scored.ranked, t.truth, scored.silent)));
+  };
+  const auto keep_similarity = [&](Scored& scored, const ScoreBlock& block) {  // collective
+    const SimilarityMatrix similarity = gather_similarity(comm_, block, scored.silent);
+    if (comm_.is_root()) write_similarity(scored, similarity);
+  };
   const std::string gained_input = input_name(config_.expert);
   std::string chosen_on = comm_.is_root() ? calibration.at("chosen_on").get<std::string>() : std::string();
   if (theta_h_ != calibrated)
@@ -604,6 +634,7 @@ void VprPipeline::evaluate() {
     const std::string name = single.method;
     const std::size_t single_at = methods.size();
     methods.push_back(std::move(single));
+    keep_similarity(methods.back(), block);
     for (std::size_t i = 0; i < sequences.size(); ++i) {
       Scored seq = methods[single_at];  // not the previous length's entry: its tuned parameters too
       const int length = config_.sequence_lengths[i];
@@ -612,7 +643,10 @@ void VprPipeline::evaluate() {
       seq.silent = comm_.is_root() && !single_silent.empty() ? sequence_silent(single_silent, length) : std::vector<bool>{};
       seq.tuned.push_back({"sequence_length", length, "reported"});
       seq.sequence_length = length;
+      seq.similarity_file.clear();
+      seq.reproduces.clear();
       methods.push_back(std::move(seq));
+      keep_similarity(methods.back(), sequences[i]);
     }
   };
   if (config_.sad) {
@@ -632,9 +666,12 @@ void VprPipeline::evaluate() {
         const std::vector<PlaceImage> refs(references.begin() + own_first,
                                            references.begin() + own_first + static_cast<std::ptrdiff_t>(own.count));
         Eigen::MatrixXd scores = sad_scores(refs, qs, config_.threads, gain);
-        if (traverses > 1)
+        if (traverses > 1) {
+          const ScoreBlock one{scores, own.first, n};
           methods.push_back({fmt::format("sad{} [reference {}]", on, config_.references[r].folder.generic_string()),
-                             gather_ranking(comm_, ScoreBlock{scores, own.first, n}), {}, {}, "sad", input});
+                             gather_ranking(comm_, one), {}, {}, "sad", input});
+          keep_similarity(methods.back(), one);
+        }
         best = r == 0 ? std::move(scores) : Eigen::MatrixXd(best.cwiseMax(scores));
       }
       const std::string name = traverses > 1 ? fmt::format("sad{} [best of {} reference traverses]", on, traverses)
@@ -652,6 +689,7 @@ void VprPipeline::evaluate() {
     silent = gather_silent(comm_, kept.silent);
     methods.push_back({"ensemble-snn (hyperactive kept" + tag + ")", gather_ranking(comm_, kept.block), silent,
                        {{"theta_h", 0, "disabled"}}, "ensemble", gained_input, false, 1, config_.recommended});
+    keep_similarity(methods.back(), kept.block);
     const OwnScores reg = fuse_at(theta_h_);
     regularised = methods.size();
     add_with_sequences({"ensemble-snn (regularised" + tag + ")", gather_ranking(comm_, reg.block), silent, method_tuned,
@@ -672,6 +710,7 @@ void VprPipeline::evaluate() {
     templates_at = methods.size();
     methods.push_back({"ensemble templates (learned weights, no spikes)", gather_ranking(comm_, templates), {}, {},
                        "templates", gained_input});
+    keep_similarity(methods.back(), templates);
   }
 
   // Diagnostics: how each expert does on its own places, and how theta_h would do on the test
@@ -749,8 +788,9 @@ void VprPipeline::evaluate() {
     const std::vector<std::uint32_t> no_activity(n, 0);
     const ExpertAnswers one[] = {{&model, &answers_single, no_activity}};
     FusedScores fused = fuse(one, config_.test.first, n, 0);
-    methods.push_back({"single-snn (one neuron per place)", rank_places(fused.scores, 0, n), std::move(fused.silent), {},
+    methods.push_back({"single-snn (one neuron per place)", rank_places(fused.scores, 0, n), fused.silent, {},
                        "single-snn", gained_input});
+    write_similarity(methods.back(), similarity_matrix(fused.scores, fused.silent));
   }
 
   json stages = fs::exists(out_ / "stages.json") ? read_json(out_ / "stages.json", "evaluate") : json::object();
@@ -759,18 +799,22 @@ void VprPipeline::evaluate() {
   for (const char* stage : {"train", "record", "calibrate", "evaluate"})
     if (stages.contains(stage)) stage_seconds.push_back({stage, stages[stage].get<double>()});
 
-  std::vector<std::pair<std::size_t, std::string>> truths{{config_.tolerance, ""}};
-  if (config_.also_tolerance && *config_.also_tolerance != config_.tolerance)
-    truths.push_back({*config_.also_tolerance, fmt::format(" [tolerance {}]", *config_.also_tolerance)});
   results_.clear();
-  for (const auto& [tolerance, suffix] : truths) {
-    const GroundTruth truth = block_truth(data_->truth_file, config_.test, tolerance);
-    const std::string described = truth_description(tolerance);
+  for (std::size_t t = 0; t < truths.size(); ++t) {
+    const GroundTruth& truth = truths[t].truth;
+    const std::string described = truth_description(truths[t].tolerance);
+    const std::string truth_file =
+        similarity_files.write_ground_truth(ground_truth_name(truths[t].tolerance, config_.tolerance), truth);
     for (const Scored& m : methods)
-      results_.push_back({config_.protocol, m.method + suffix, described, ensemble::evaluate(m.ranked, truth, m.silent),
-                          m.tuned, config_.seed, stage_seconds, NEUROSHARD_VERSION, m.kind, m.input, m.regularised,
-                          m.sequence_length, m.recommended});
+      results_.push_back({config_.protocol, m.method + truths[t].suffix, described,
+                          ensemble::evaluate(m.ranked, truth, m.silent), m.tuned, config_.seed, stage_seconds,
+                          NEUROSHARD_VERSION, m.kind, m.input, m.regularised, m.sequence_length, m.recommended,
+                          m.similarity_file, truth_file, m.reproduces[t]});
   }
+  for (const MethodResult& r : results_)
+    if (!r.similarity_reproduces)
+      spdlog::warn("{}: its scores rounded to float32 in {} give other answers than the reported ones", r.method,
+                   r.similarity_file);
 
   struct PrecisionSum {
     double sum = 0.0;
@@ -841,7 +885,7 @@ VprPipeline::TestSet VprPipeline::test_set() {
 }
 
 MethodResult VprPipeline::score(const std::string& method, const std::vector<SpikeCounts>& query_counts,
-                                const TestSet& set) const {
+                                const TestSet& set, SimilarityFiles* files) const {
   if (query_counts.size() != set.experts.size())
     fail_parameter("scoring '{}': counts of {} experts, the test block has {}", method, query_counts.size(),
                    set.experts.size());
@@ -852,20 +896,27 @@ MethodResult VprPipeline::score(const std::string& method, const std::vector<Spi
   std::vector<TunedParameter> tuned{{"theta_h", set.theta_h, "calibration.json"}};
   if (!config_.theta_test_grid_mv.empty()) tuned.push_back({"theta_test_mv", config_.expert.theta_test_mv, "calibration.json"});
   // The truth of the evaluate stage, so that scores of other answers compare with its results.
-  return {config_.protocol,
-          method,
-          truth_description(config_.tolerance),
-          ensemble::evaluate(fused.scores, block_truth(data_->truth_file, config_.test, config_.tolerance),
-                             fused.silent),
-          tuned,
-          config_.seed,
-          {},
-          NEUROSHARD_VERSION,
-          "ensemble",
-          input_name(config_.expert),
-          set.theta_h > 0,
-          1,
-          config_.recommended};
+  const GroundTruth truth = block_truth(data_->truth_file, config_.test, config_.tolerance);
+  MethodResult result{config_.protocol,
+                      method,
+                      truth_description(config_.tolerance),
+                      ensemble::evaluate(fused.scores, truth, fused.silent),
+                      tuned,
+                      config_.seed,
+                      {},
+                      NEUROSHARD_VERSION,
+                      "ensemble",
+                      input_name(config_.expert),
+                      set.theta_h > 0,
+                      1,
+                      config_.recommended};
+  if (files) {
+    const SimilarityMatrix similarity = similarity_matrix(fused.scores, fused.silent);
+    result.similarity_file = files->write(method, similarity);
+    result.ground_truth_file = files->write_ground_truth("ground_truth", truth);
+    result.similarity_reproduces = same_answers(evaluate_similarity(similarity, truth), result.evaluation);
+  }
+  return result;
 }
 
 void VprPipeline::run() {

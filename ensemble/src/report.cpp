@@ -11,6 +11,7 @@
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
+#include "neuroshard/ensemble/similarity_files.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -39,6 +40,11 @@ nlohmann::ordered_json entry_to_json(const MethodResult& result) {
   entry["sequence_length"] = result.sequence_length;
   entry["recommended"] = result.recommended;
   entry["ground_truth"] = result.ground_truth;
+  if (!result.similarity_file.empty()) {
+    entry["similarity_file"] = result.similarity_file;
+    entry["ground_truth_file"] = result.ground_truth_file;
+    entry["similarity_reproduces"] = result.similarity_reproduces;
+  }
   entry["queries"] = evaluation.queries;
   entry["places"] = evaluation.places;
   entry["silent_queries"] = evaluation.silent;
@@ -487,6 +493,7 @@ void remove_report(const std::filesystem::path& folder, std::string_view suffix)
     std::filesystem::remove(file, error);
     if (error) throw Error(fmt::format("cannot remove '{}': {}", file.string(), error.message()));
   }
+  remove_similarity_files(folder, suffix);
 }
 
 }  // namespace neuroshard::ensemble

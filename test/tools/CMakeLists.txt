@@ -47,3 +47,20 @@ if(NEUROSHARD_MPI AND MPIEXEC_EXECUTABLE)
     endif()
   endforeach()
 endif()
+
+# The similarity and ground-truth .npy files as a place-recognition tool reads them: a Python
+# check (numpy only) recomputes every entry's figures from them, after a run of the small
+# corridor protocol. The Debian interpreter has numpy (scripts/install-deps.sh).
+find_program(NEUROSHARD_PYTHON3 NAMES python3 HINTS /usr/bin)
+if(NEUROSHARD_PYTHON3)
+  set(similarity_work ${CMAKE_CURRENT_BINARY_DIR}/similarity-work)
+  add_test(NAME similarity_files.self_test
+           COMMAND ${NEUROSHARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_similarity.py --self-test)
+  add_test(NAME similarity_files.run
+           COMMAND neuroshard vpr run --config ${CMAKE_CURRENT_SOURCE_DIR}/corridor-small.toml
+                   --data-root ${NEUROSHARD_SHARED_DATA} --out ${similarity_work} --threads 2 --no-progress)
+  add_test(NAME similarity_files.check
+           COMMAND ${NEUROSHARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_similarity.py ${similarity_work})
+  set_tests_properties(similarity_files.run PROPERTIES FIXTURES_SETUP similarity_run TIMEOUT 600 PROCESSORS 2)
+  set_tests_properties(similarity_files.check PROPERTIES FIXTURES_REQUIRED similarity_run)
+endif()

@@ -2,6 +2,7 @@
 // Which reference places are correct answers for each query. Queries and places are indices
 // into the rows and columns of a score matrix (queries x places).
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <vector>
@@ -30,6 +31,21 @@ class GroundTruth {
   // when a value is not 0 or 1 (its row and column named, counted from 1 as in the file).
   static GroundTruth from_csv(const std::filesystem::path& file, std::size_t expected_queries,
                               std::size_t expected_places);
+
+  // A .npy file (npy_file.hpp) in either of two forms:
+  // - VPR-Bench's ground_truth_new.npy: one row per query, an object array of shape (queries, 2)
+  //   whose row q is [q, [correct places...]], or of shape (queries,) whose item q is the list;
+  //   a place is an index into the references in place order;
+  // - a 2-D bool or 0/1 integer array of shape (places, queries), true where place p is correct
+  //   for query q: the layout of the ground_truth.npy files an evaluation writes.
+  // Throws DataError naming the file when it cannot be read, its shape is not one of these for
+  // expected_queries and expected_places (both shapes named), a row's query index is not its
+  // row, a place lies outside 0 .. expected_places - 1, or a value is not 0 or 1.
+  static GroundTruth from_npy(const std::filesystem::path& file, std::size_t expected_queries,
+                              std::size_t expected_places);
+
+  // As a places x queries matrix in row-major order, 1 where place p is correct for query q.
+  std::vector<std::uint8_t> places_by_queries() const;
 
   bool matches(std::size_t query, std::size_t place) const;
   // Correct places of a query in increasing order.

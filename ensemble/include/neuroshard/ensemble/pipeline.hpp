@@ -7,7 +7,8 @@
 //   calibrate  calibration queries, theta_h chosen on the calibration block only (OUT/calibration.json)
 //   evaluate   test queries, fusion with and without hyperactive neurons, sequence matching,
 //              baselines, results files and plots (OUT/results.*, OUT/diagnostics.json,
-//              OUT/predictions.csv)
+//              OUT/predictions.csv), each method's similarity matrix and the ground truth as
+//              .npy (OUT/similarity/, OUT/ground_truth*.npy: similarity_files.hpp)
 // Run by several processes (a Communicator of several ranks), the experts are spread over the
 // ranks (expert_placement.hpp): each rank trains, records and answers the queries with its own
 // experts and scores their places; rank 0 gathers what the metrics need (distributed_scores.hpp)
@@ -26,6 +27,7 @@
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
 #include "neuroshard/ensemble/responses.hpp"
+#include "neuroshard/ensemble/similarity_files.hpp"
 
 namespace neuroshard::ensemble {
 
@@ -58,8 +60,10 @@ class VprPipeline {
   };
   TestSet test_set();
   // Scores per-expert query counts (one matrix per test expert, queries x neurons) by the
-  // protocol's fusion rule with theta_h, at the protocol's tolerance.
-  MethodResult score(const std::string& method, const std::vector<SpikeCounts>& query_counts, const TestSet& set) const;
+  // protocol's fusion rule with theta_h, at the protocol's tolerance; given `files`, writes the
+  // similarity and ground-truth matrices there and names them in the result.
+  MethodResult score(const std::string& method, const std::vector<SpikeCounts>& query_counts, const TestSet& set,
+                     SimilarityFiles* files = nullptr) const;
 
   const ProtocolConfig& config() const { return config_; }
   // Filled by evaluate() on rank 0 (empty on the other ranks).

@@ -48,7 +48,8 @@ struct ProtocolConfig {
   std::size_t tolerance = 0;                  // ground truth: |query - place| <= tolerance
   std::optional<std::size_t> also_tolerance;  // a second tolerance to report (e.g. 0)
   // Instead of a tolerance: a 0/1 CSV matrix, one row per query place and one column per
-  // reference place, over every place of the data (resolved against the data root).
+  // reference place, or a .npy file (GroundTruth::from_npy: VPR-Bench's lists of correct places,
+  // or a bool places x queries matrix), over every place of the data (resolved against the data root).
   std::optional<std::filesystem::path> truth_file;
 
   ExpertConfig expert;

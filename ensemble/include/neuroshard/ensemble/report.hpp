@@ -44,11 +44,18 @@ struct MethodResult {
   bool regularised = false;       // hyperactive neurons removed (theta_h > 0)
   int sequence_length = 1;        // 1 for single queries
   bool recommended = false;       // an entry of the recommended method (configs/recommended/)
+  // Its .npy files beside the results file (similarity_files.hpp), paths relative to its folder;
+  // empty when none were written.
+  std::string similarity_file{};
+  std::string ground_truth_file{};
+  // The predictions, ties, P@100R and R@N computed from the float32 similarity file equal these.
+  bool similarity_reproduces = false;
 };
 
 // The results.json document:
 // {"format": "neuroshard-results", "format_version": 1, "results": [entry, ...]} where an entry
-// holds protocol, method, kind, input, regularised, sequence_length, recommended, ground_truth, queries, places, silent_queries, p_at_100r,
+// holds protocol, method, kind, input, regularised, sequence_length, recommended, ground_truth,
+// (where written) similarity_file, ground_truth_file and similarity_reproduces, queries, places, silent_queries, p_at_100r,
 // recall_at {"1", "5", "10", "15", "20", "25"}, pr_auc, pr_auc_rule, recall_at_100p, ties,
 // tuned [{name, value, source}], seed, stage_seconds {stage: seconds}, software_version and
 // curves {precision_recall: {threshold: [...], precision: [...], recall: [...]} (index i is the
@@ -84,7 +91,8 @@ std::vector<std::uint8_t> recall_at_n_png(std::span<const MethodResult> results)
 void write_report(const std::filesystem::path& folder, std::span<const MethodResult> results,
                   std::string_view suffix = "");
 
-// Removes the files write_report writes with that suffix, the results file first.
+// Removes the files write_report writes with that suffix, the results file first, and the
+// similarity and ground-truth files of that report (similarity_files.hpp).
 void remove_report(const std::filesystem::path& folder, std::string_view suffix = "");
 
 }  // namespace neuroshard::ensemble
