@@ -11,6 +11,7 @@
 #include "neuroshard/core/random.hpp"
 #include "neuroshard/core/simulator.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/method_names.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
 #include "neuroshard/ensemble/responses.hpp"
@@ -247,14 +248,20 @@ nlohmann::ordered_json HardwareComparison::to_json() const {
 std::string HardwareComparison::to_table() const {
   std::string out = fmt::format("{}: {} test queries through {} experts; {} on {} cores, {} chips\n", protocol, queries,
                                 experts, report.profile.name, report.allocation.cores.size(), report.allocation.chips);
-  out += fmt::format("{:<54} {:>8} {:>8} {:>8} {:>10} {:>12} {:>14}\n", "model", "P@100R", "R@5", "AUC", "agreement",
-                     "spikes/query", "energy/query");
-  for (const auto& a : answers) {
+  std::vector<std::string> methods;
+  for (const auto& a : answers) methods.push_back(a.result.method);
+  const ensemble::ShortNames shown = ensemble::short_method_names(methods);
+  std::size_t width = 5;
+  for (const std::string& name : shown.names) width = std::max(width, name.size());
+  out += fmt::format("{:<{}} {:>8} {:>8} {:>8} {:>10} {:>12} {:>14}\n", "model", width, "P@100R", "R@5", "AUC",
+                     "agreement", "spikes/query", "energy/query");
+  for (std::size_t i = 0; i < answers.size(); ++i) {
+    const BackendAnswers& a = answers[i];
     const auto& e = a.result.evaluation;
     std::string energy = "-";
     if (a.backend == report.queries_backend && a.draw == 0 && report.queries)
       energy = fmt::format("{:.1f} uJ", 1e6 * report.queries->per_query(report.queries->dynamic_energy_j()));
-    out += fmt::format("{:<54} {:>7.1f}% {:>7.1f}% {:>8.3f} {:>9.1f}% {:>12.0f} {:>14}\n", a.result.method,
+    out += fmt::format("{:<{}} {:>7.1f}% {:>7.1f}% {:>8.3f} {:>9.1f}% {:>12.0f} {:>14}\n", shown.names[i], width,
                        100 * e.p_at_100r, 100 * e.recall_at(5), e.pr_auc, 100 * a.agreement, a.spikes_per_query, energy);
   }
   if (report.queries) {
@@ -264,8 +271,8 @@ std::string HardwareComparison::to_table() const {
                        hw::backend_name(report.queries_backend), c.queries, 1e6 * c.per_query(c.dynamic_energy_j()), 1e6 * c.per_query(c.total_energy_j()),
                        1e3 * c.per_query(c.latency_s()));
   }
-  out += fmt::format("agreement: queries whose predicted place equals that of {}\n", answers.front().result.method);
-  return out;
+  out += fmt::format("agreement: queries whose predicted place equals that of {}\n", shown.names.front());
+  return out + ensemble::legend_text(shown);
 }
 
 }  // namespace neuroshard::tools

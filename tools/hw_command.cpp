@@ -27,17 +27,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct HwOptions {
-  std::string config, out, data_root, experts, model;
+struct HwOptions : CommonOptions {
+  std::string experts, model;
   std::string profile = "loihi1";
   int weight_bits = 8;
   hw::ThresholdPolicy thresholds = hw::ThresholdPolicy::Cluster;
   hw::PlacementStrategy placement = hw::PlacementStrategy::Greedy;
-  int threads = -1;
   std::size_t energy_queries = 100;
   bool with_current = false;
   bool noise_floor = false;
-  bool no_progress = false;
 };
 
 // A built-in profile by name, or a profile file.
@@ -154,10 +152,11 @@ void add_hardware_options(CLI::App* command, HwOptions& options) {
                                                                 {"traffic-aware", hw::PlacementStrategy::TrafficAware}};
   command->add_option("--placement", options.placement, "Placement of cores on chips")
       ->transform(CLI::CheckedTransformer(placements, CLI::ignore_case));
-  command->add_option("--config", options.config,
-                      "Protocol configuration (.toml or .json) the experts were trained with; default: the embedded data set")
-      ->check(CLI::ExistingFile);
 }
+
+// The configuration the experts were trained with says their sizes and constants.
+constexpr const char* kHardwareConfigHelp =
+    "Protocol configuration (.toml or .json) the experts were trained with; default: the embedded data set";
 
 }  // namespace
 
@@ -170,18 +169,20 @@ void add_hw_command(CLI::App& app, bool& verbose) {
   compile->add_option("--model", options->model, "Folder of trained experts (expert-NNNN.nsx)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  compile->add_option("--out", options->out, "Output folder (default: neuroshard-out/hardware)");
+  add_common_options(compile, *options, verbose,
+                     {.config = kHardwareConfigHelp,
+                      .out = "Output folder (default: neuroshard-out/hardware)",
+                      .threads = "Worker threads (taken as by every command; compiling runs on one)",
+                      .progress = "No progress reports (taken as by every command; compiling shows none)"});
   add_hardware_options(compile, *options);
-  compile->add_flag("--verbose,-v", verbose, "More log output");
   compile->callback([options] { run_compile(*options); });
 
   auto* compare = hw->add_subcommand(
       "compare", "Answer the protocol's test queries with the float and the fixed-point experts; write results_fixed.json");
-  compare->add_option("--out", options->out, "Output folder of the protocol's run (default: neuroshard-out/<protocol>)");
-  compare->add_option("--data-root", options->data_root, "Folder the configuration's data paths are relative to")
-      ->check(CLI::ExistingDirectory);
+  add_common_options(compare, *options, verbose,
+                     {.config = kHardwareConfigHelp,
+                      .out = "Output folder of the protocol's run (default: neuroshard-out/<protocol>)"});
   compare->add_option("--experts", options->experts, "Folder of trained experts (default: OUT/experts)");
-  compare->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   compare->add_option("--energy-queries", options->energy_queries,
                       "Queries run once more with every operation counted, for energy and time (0: none)")
       ->check(CLI::Range(0, std::numeric_limits<int>::max()))  // checked as int: "-5" would wrap as a size_t
@@ -190,9 +191,7 @@ void add_hw_command(CLI::App& app, bool& verbose) {
                     "Also the float current-based model: the mapping's effect apart from quantisation's");
   compare->add_flag("--noise-floor", options->noise_floor,
                     "Also the float model on a second draw of the input spikes: the agreement to read the others against");
-  compare->add_flag("--no-progress", options->no_progress, "No progress bar");
   add_hardware_options(compare, *options);
-  compare->add_flag("--verbose,-v", verbose, "More log output");
   compare->callback([options] { run_compare(*options); });
 }
 

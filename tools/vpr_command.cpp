@@ -14,6 +14,7 @@
 #include "neuroshard/ensemble/pipeline.hpp"
 #include "neuroshard/ensemble/protocol_config.hpp"
 #include "neuroshard/ensemble/report.hpp"
+#include "neuroshard/ensemble/vpr_bench.hpp"
 #include "command_setup.hpp"
 #include "interrupt.hpp"
 #include "one_line.hpp"
@@ -24,21 +25,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct VprOptions {
-  std::string config;
-  std::string out;
-  std::string data_root;
+struct VprOptions : CommonOptions {
+  std::string vpr_bench;  // a VPR-Bench folder instead of a configuration
   std::string experts;
-  int threads = -1;
   std::string query_mode;  // "" keeps the configuration's
-  bool no_progress = false;
 };
 
 // Runs one stage of one configuration; on rank 0 returns the results of an evaluation.
 std::vector<ensemble::MethodResult> run_stage_on(const ensemble::Communicator& world, const std::string& stage,
                                                  const VprOptions& options, bool print = true) {
-  const fs::path config_file = config_path(options.config);
+  const fs::path config_file = options.vpr_bench.empty() ? config_path(options.config) : recommended_config_path();
   ensemble::ProtocolConfig config = load_command_config(config_file, options.data_root, options.threads);
+  if (!options.vpr_bench.empty()) {
+    // The recommended method on the folder's places; the image lists it reads go to OUT.
+    const ensemble::VprBenchFolder folder = ensemble::open_vpr_bench(options.vpr_bench);
+    const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / ensemble::vpr_bench_protocol_name(folder)
+                                             : fs::path(options.out);
+    config = ensemble::vpr_bench_protocol(folder, std::move(config), out / "vpr-bench");
+    spdlog::info("VPR-Bench folder {}: {} places, calibration places 0..{}, test places {}..{}", options.vpr_bench,
+                 folder.references.size(), config.calibration.last - 1, config.test.first, config.test.last - 1);
+  }
   if (options.query_mode == "exact") config.expert.query.mode = ensemble::QueryMode::Exact;
   if (options.query_mode == "mean-drive") config.expert.query.mode = ensemble::QueryMode::MeanDrive;
   // Ranks sharing a machine share its cores, unless told otherwise.
@@ -75,7 +81,7 @@ void run_main_job(const ensemble::Communicator& world, const VprOptions& options
   const std::vector<ensemble::MethodResult> faithful = run_stage_on(world, "run", options, false);
   VprOptions recommended = options;
   const fs::path default_config = config_path("");
-  recommended.config = (default_config.parent_path() / "recommended" / "nordland-mini.toml").string();
+  recommended.config = recommended_config_path().string();
   const std::string faithful_out =
       options.out.empty()
           ? (fs::path("neuroshard-out") / load_command_config(default_config, options.data_root, options.threads).protocol)
@@ -95,7 +101,7 @@ void run_main_job(const ensemble::Communicator& world, const VprOptions& options
     if (shown(r) && (r.kind == "ensemble" || (r.kind == "sad" && r.input != "plain"))) {
       // The recommended method's full name (every variant it uses) is in its results.json.
       if (r.kind == "ensemble")
-        r.method = fmt::format("recommended ensemble-snn ({}){}", r.regularised ? "regularised" : "hyperactive kept",
+        r.method = fmt::format("recommended ({}){}", r.regularised ? "regularised" : "hyperactive kept",
                                r.sequence_length > 1 ? fmt::format(" + sequence L={}", r.sequence_length) : "");
       rows.push_back(std::move(r));
     }
@@ -115,7 +121,7 @@ void run_stage(const std::string& stage, const VprOptions& options) {
     spdlog::set_pattern(fmt::format("[%H:%M:%S] %^%l%$ rank {}: %v", world->rank()));
   }
   try {
-    if (stage == "run" && options.config.empty())
+    if (stage == "run" && options.config.empty() && options.vpr_bench.empty())
       run_main_job(*world, options);
     else
       run_stage_on(*world, stage, options);
@@ -142,20 +148,20 @@ void add_vpr_command(CLI::App& app, bool& verbose) {
       {"calibrate", "Choose theta_h on the calibration block"},
       {"evaluate", "Answer the test queries, fuse, compare with the baselines, write results"}};
   auto add_options = [&](CLI::App* command) {
-    command->add_option("--config", options->config, "Protocol configuration (.toml or .json); default: the embedded data set")
-        ->check(CLI::ExistingFile);
-    command->add_option("--out", options->out, "Output folder (default: neuroshard-out/<protocol>)");
-    command->add_option("--data-root", options->data_root, "Folder the configuration's data paths are relative to")
-        ->check(CLI::ExistingDirectory);
+    const CommonOptionHandles common = add_common_options(
+        command, *options, verbose, {.out = "Output folder (default: neuroshard-out/<protocol>)"});
+    command->add_option("--vpr-bench", options->vpr_bench,
+                        "A VPR-Bench folder (ref/, query/, ground_truth_new.npy): the recommended method on it, the "
+                        "first 20 % of its places (a multiple of 25) the calibration block")
+        ->check(CLI::ExistingDirectory)
+        ->excludes(common.config)
+        ->excludes(common.data_root);
     command->add_option("--experts", options->experts,
                         "Folder of trained experts (default: OUT/experts); experts trained once serve every test-time variant");
-    command->add_option("--threads", options->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
     command->add_option("--query-mode", options->query_mode,
                         "How record and query passes are simulated: exact (input spikes) or mean-drive (expected input "
                         "drive, fast); overrides variants.query_mode")
         ->check(CLI::IsMember({"exact", "mean-drive"}));
-    command->add_flag("--no-progress", options->no_progress, "No progress bar");
-    command->add_flag("--verbose,-v", verbose, "More log output");
   };
   add_options(vpr);
   for (const auto& [name, help] : stages) {

@@ -609,14 +609,19 @@ void VprPipeline::evaluate() {
   // Every method's whole score matrix goes to OUT/similarity/ as soon as it is made (one at a
   // time on rank 0), with whether its float32 scores give the method's answers.
   SimilarityFiles similarity_files(out_);
+  double similarity_seconds = 0.0;  // rank 0's time for them, logged
   const auto write_similarity = [&](Scored& scored, const SimilarityMatrix& similarity) {
+    const auto started = Clock::now();
     scored.similarity_file = similarity_files.write(scored.method, similarity);
     for (const ReportTruth& t : truths)
       scored.reproduces.push_back(same_answers(evaluate_similarity(similarity, t.truth),
                                                ensemble::evaluate(scored.ranked, t.truth, scored.silent)));
+    similarity_seconds += seconds_since(started);
   };
   const auto keep_similarity = [&](Scored& scored, const ScoreBlock& block) {  // collective
+    const auto started = Clock::now();
     const SimilarityMatrix similarity = gather_similarity(comm_, block, scored.silent);
+    similarity_seconds += seconds_since(started);
     if (comm_.is_root()) write_similarity(scored, similarity);
   };
   const std::string gained_input = input_name(config_.expert);
@@ -811,6 +816,8 @@ void VprPipeline::evaluate() {
                           NEUROSHARD_VERSION, m.kind, m.input, m.regularised, m.sequence_length, m.recommended,
                           m.similarity_file, truth_file, m.reproduces[t]});
   }
+  spdlog::info("evaluate: {} similarity matrices ({} x {}) and {} ground truths written to {} in {:.1f} s",
+               methods.size(), n, n, truths.size(), out_.string(), similarity_seconds);
   for (const MethodResult& r : results_)
     if (!r.similarity_reproduces)
       spdlog::warn("{}: its scores rounded to float32 in {} give other answers than the reported ones", r.method,

@@ -10,6 +10,7 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/method_names.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
 #include "neuroshard/ensemble/similarity_files.hpp"
 
@@ -402,9 +403,13 @@ std::string comparison_table(std::span<const MethodResult> results) {
   const std::vector<std::string> header{"protocol", "method", "queries", "P@100R %", "R@5 %", "R@10 %", "R@25 %",
                                         "AUC %",    "R@100P %", "ties",  "silent"};
   std::vector<std::vector<std::string>> rows{header};
-  for (const MethodResult& result : results) {
+  std::vector<std::string> methods;
+  for (const MethodResult& result : results) methods.push_back(result.method);
+  const ShortNames shown = short_method_names(methods);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const MethodResult& result = results[i];
     const Evaluation& e = result.evaluation;
-    rows.push_back({result.protocol, result.method, std::to_string(e.queries), percent(e.p_at_100r), percent(e.recall_at(5)),
+    rows.push_back({result.protocol, shown.names[i], std::to_string(e.queries), percent(e.p_at_100r), percent(e.recall_at(5)),
                     percent(e.recall_at(10)), percent(e.recall_at(25)), percent(e.pr_auc), percent(e.recall_at_100p),
                     std::to_string(e.ties), std::to_string(e.silent)});
   }
@@ -427,7 +432,7 @@ std::string comparison_table(std::span<const MethodResult> results) {
   for (const std::size_t width : widths) total_width += width;
   table += std::string(total_width, '-') + '\n';
   for (std::size_t r = 1; r < rows.size(); ++r) table += format_row(rows[r]);
-  return table;
+  return table + legend_text(shown);
 }
 
 std::string pr_curve_svg(std::span<const MethodResult> results) { return render_svg(pr_chart(results)); }

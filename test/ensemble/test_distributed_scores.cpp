@@ -325,6 +325,28 @@ TEST(SequenceBlocks, RanksGetTheColumnsBeforeTheirBlocksFromThePreviousRanks) {
   }
 }
 
+TEST(GatherSimilarity, RanksColumnsMakeTheWholeMatrixOnRankZero) {
+  // Every split, ranks without places included, gives rank 0 the similarity of the whole matrix,
+  // the silent queries -inf; the other ranks get nothing.
+  const Eigen::MatrixXd scores = rounded_scores();
+  std::vector<bool> silent(23, false);
+  silent[4] = silent[17] = true;
+  const SimilarityMatrix whole = similarity_matrix(scores, silent);
+  for (const std::vector<Eigen::Index>& widths : kSplits) {
+    const std::vector<ScoreBlock> blocks = split(scores, widths);
+    std::vector<SimilarityMatrix> gathered(blocks.size());
+    ThreadWorld world(static_cast<int>(blocks.size()));
+    world.run([&](const Communicator& comm) {
+      const auto r = static_cast<std::size_t>(comm.rank());
+      gathered[r] = gather_similarity(comm, blocks[r], comm.is_root() ? silent : std::vector<bool>{});
+    });
+    EXPECT_EQ(gathered[0].places, 31u);
+    EXPECT_EQ(gathered[0].queries, 23u);
+    EXPECT_EQ(gathered[0].values, whole.values);
+    for (std::size_t r = 1; r < blocks.size(); ++r) EXPECT_TRUE(gathered[r].values.empty());
+  }
+}
+
 TEST(ExpertPlacement, ContiguousRunsBalancedByWork) {
   const std::vector<double> equal{1, 1, 1, 1};
   EXPECT_EQ(place_experts(equal, 1), (std::vector<int>{0, 0, 0, 0}));

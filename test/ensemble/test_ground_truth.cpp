@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "../support/error_message.hpp"
 #include "../support/scratch_folder.hpp"
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/npy_file.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -141,6 +143,80 @@ TEST_F(GroundTruthCsv, MissingFileIsNamed) {
   const auto file = folder_ / "absent.csv";
   EXPECT_NE(error_of(file, 1, 1).find(file.string()), std::string::npos);
 }
+
+// The fixtures of test/fixtures/npy (make_fixtures.py): every valid one holds 4 queries over 3
+// places, query 0 -> places 0 and 1, query 1 -> place 1, query 2 -> none, query 3 -> places 1, 2.
+namespace npy_fixtures {
+
+std::filesystem::path fixture(const char* name) { return std::filesystem::path(NEUROSHARD_FIXTURES) / "npy" / name; }
+
+void expect_the_fixture_truth(const GroundTruth& truth) {
+  EXPECT_EQ(truth.queries(), 4u);
+  EXPECT_EQ(truth.places(), 3u);
+  EXPECT_EQ(places_of(truth, 0), (Places{0, 1}));
+  EXPECT_EQ(places_of(truth, 1), (Places{1}));
+  EXPECT_EQ(places_of(truth, 2), Places{});
+  EXPECT_EQ(places_of(truth, 3), (Places{1, 2}));
+}
+
+std::string refusal(const char* name, std::size_t queries = 4, std::size_t places = 3) {
+  return test_support::message_of<DataError>([&] { GroundTruth::from_npy(fixture(name), queries, places); });
+}
+
+TEST(GroundTruthFromNpy, ReadsVprBenchsRowsOfQueryIndexAndPlaces) {
+  expect_the_fixture_truth(GroundTruth::from_npy(fixture("vpr_bench_pairs.npy"), 4, 3));
+}
+
+TEST(GroundTruthFromNpy, ReadsOneListAQueryWithNumpyScalarsAndArrays) {
+  expect_the_fixture_truth(GroundTruth::from_npy(fixture("vpr_bench_lists.npy"), 4, 3));
+}
+
+TEST(GroundTruthFromNpy, ReadsBoolIntegerAndFortranOrderPlacesByQueries) {
+  for (const char* name : {"places_by_queries_bool.npy", "places_by_queries_int.npy", "places_by_queries_fortran.npy"}) {
+    SCOPED_TRACE(name);
+    expect_the_fixture_truth(GroundTruth::from_npy(fixture(name), 4, 3));
+  }
+}
+
+TEST(GroundTruthFromNpy, WhatAnEvaluationWritesReadsBackTheSame) {
+  const test_support::ScratchFolder scratch("npy-truth");
+  const GroundTruth truth = GroundTruth::index_aligned(7, 5, 1, -1);
+  write_npy(scratch.path() / "truth.npy", truth.places_by_queries(), truth.places(), truth.queries());
+  const GroundTruth back = GroundTruth::from_npy(scratch.path() / "truth.npy", 7, 5);
+  for (std::size_t q = 0; q < 7; ++q) EXPECT_EQ(places_of(back, q), places_of(truth, q)) << "query " << q;
+}
+
+TEST(GroundTruthFromNpy, RefusesOtherFilesNamingTheFileAndTheReason) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"float.npy", "dtype '<f4', expected bool or integers"},
+      {"value_two.npy", "place 0, query 0 holds 2, expected 0 or 1"},
+      {"queries_by_places.npy", "shape (4, 3), expected (3, 4): places x queries"},
+      {"wrong_query_index.npy", "row 1 starts with query index 5, expected 1"},
+      {"place_out_of_range.npy", "query 3 lists place 3, expected a place in 0 .. 2"},
+      {"three_rows.npy", "object array of shape (3, 2), expected (4, 2) or (4,)"},
+      {"strings.npy", "holds str 'a' where an integer was expected"},
+      {"truncated.npy", "shorter than its .npy header says"},
+      {"not_npy.npy", "is not a .npy file"},
+  };
+  for (const auto& [name, reason] : cases) {
+    const std::string message = refusal(name);
+    EXPECT_NE(message.find(name), std::string::npos) << message;
+    EXPECT_NE(message.find(reason), std::string::npos) << message;
+  }
+  EXPECT_NE(refusal("missing.npy").find("cannot open"), std::string::npos);
+}
+
+TEST(GroundTruthFromNpy, APickleNamingAnythingButNumpysArraysIsRefusedAndNotRun) {
+  const test_support::ScratchFolder scratch("npy-forbidden");
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(scratch.path());  // where the pickle's command would leave its file
+  const std::string message = refusal("forbidden_global.npy");
+  std::filesystem::current_path(before);
+  EXPECT_NE(message.find("only numpy's array classes are allowed"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(scratch.path() / "forbidden-global-ran"));
+}
+
+}  // namespace npy_fixtures
 
 }  // namespace
 }  // namespace neuroshard::ensemble

@@ -63,4 +63,14 @@ if(NEUROSHARD_PYTHON3)
            COMMAND ${NEUROSHARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_similarity.py ${similarity_work})
   set_tests_properties(similarity_files.run PROPERTIES FIXTURES_SETUP similarity_run TIMEOUT 600 PROCESSORS 2)
   set_tests_properties(similarity_files.check PROPERTIES FIXTURES_REQUIRED similarity_run)
+  # `vpr run --vpr-bench` on the corridor data laid out as VPR-Bench does by the test itself: bad
+  # ground truths refused by name before any training, and (label "slow") the whole run.
+  set(vpr_bench_test ${NEUROSHARD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vpr_bench_corridor.py)
+  add_test(NAME vpr_bench.errors COMMAND ${vpr_bench_test} errors $<TARGET_FILE:neuroshard>
+                                         ${NEUROSHARD_SHARED_DATA}/corridor ${CMAKE_CURRENT_BINARY_DIR}/vpr-bench-errors)
+  if(NOT NEUROSHARD_SANITIZE)
+    add_test(NAME vpr_bench.corridor COMMAND ${vpr_bench_test} run $<TARGET_FILE:neuroshard>
+                                             ${NEUROSHARD_SHARED_DATA}/corridor ${CMAKE_CURRENT_BINARY_DIR}/vpr-bench-run)
+    set_tests_properties(vpr_bench.corridor PROPERTIES LABELS slow TIMEOUT 1200 PROCESSORS 2)
+  endif()
 endif()

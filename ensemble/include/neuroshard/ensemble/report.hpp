@@ -73,7 +73,8 @@ std::string results_csv(std::span<const MethodResult> results);
 // places, counted from 0; empty for a silent query). The methods must have the same queries.
 std::string predictions_csv(std::span<const MethodResult> results);
 
-// Aligned text table: protocol, method, queries, P@100R, R@5, R@10, R@25, AUC, R@100P, ties, silent.
+// Aligned text table: protocol, method, queries, P@100R, R@5, R@10, R@25, AUC, R@100P, ties, silent;
+// the methods by their short names (method_names.hpp), followed by the legend that spells them out.
 std::string comparison_table(std::span<const MethodResult> results);
 
 // Precision (y) against recall (x), one polyline per method, in percent.
