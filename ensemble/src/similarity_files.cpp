@@ -82,8 +82,13 @@ std::string similarity_id(std::string_view method) {
   }
   while (!id.empty() && id.back() == '-') id.pop_back();
   if (id.empty()) id = "method";
-  if (id.size() > 120) id = fmt::format("{}-{:016x}", id.substr(0, 100), stable_hash(method));
-  return id;
+  if (id.size() <= 120) return id;
+  // Its two ends, where a name says what it is ("ensemble-snn-regularised-..." and
+  // "...-sequence-l-10"), cut at dashes, around a hash of the whole name.
+  std::string head = id.substr(0, 50), tail = id.substr(id.size() - 50);
+  if (const auto dash = head.rfind('-'); dash != std::string::npos && dash > 0) head.resize(dash);
+  if (const auto dash = tail.find('-'); dash != std::string::npos && dash + 1 < tail.size()) tail.erase(0, dash + 1);
+  return fmt::format("{}-{:016x}-{}", head, stable_hash(method), tail);
 }
 
 std::string ground_truth_name(std::size_t tolerance, std::size_t primary) {

@@ -78,11 +78,15 @@ TEST(SimilarityId, NamesMethodsForFiles) {
   EXPECT_EQ(similarity_id("ensemble-snn (regularised, uniform theta 25 mV) + sequence L=10"),
             "ensemble-snn-regularised-uniform-theta-25-mv-sequence-l-10");
   EXPECT_EQ(similarity_id("sad [reference summer/a.b]"), "sad-reference-summer-a.b");
-  const std::string long_name(300, 'x');
-  const std::string id = similarity_id(long_name);
-  EXPECT_EQ(id.size(), 117u);
-  EXPECT_EQ(id.substr(0, 100), long_name.substr(0, 100));
-  EXPECT_NE(similarity_id(long_name + "y"), id);
+  const std::string variants =
+      "calibrated input gain, on-off inputs, standardised weights, uniform theta 25 mV, first-spike fusion, theta_h per "
+      "recorded place, mean-drive answers";
+  const std::string id = similarity_id("ensemble-snn (regularised, " + variants + ") + sequence L=10");
+  EXPECT_LE(id.size(), 120u);
+  EXPECT_EQ(id.rfind("ensemble-snn-regularised-calibrated-input-gain-", 0), 0u) << id;
+  EXPECT_EQ(id.substr(id.size() - 32), "mean-drive-answers-sequence-l-10") << id;
+  EXPECT_NE(similarity_id("ensemble-snn (regularised, " + variants + ") + sequence L=2"), id);
+  EXPECT_NE(similarity_id("ensemble-snn (regularised, " + variants + "s) + sequence L=10"), id);
 }
 
 TEST(SimilarityFiles, WritesNpyFilesAndGivesClashingNamesTheirOwn) {

@@ -46,8 +46,9 @@ Evaluation evaluate_similarity(const SimilarityMatrix& similarity, const GroundT
 bool same_answers(const Evaluation& a, const Evaluation& b);
 
 // The file-name stem of a method: its name in lower case, every run of characters other than
-// letters, digits and '.' made one '-'; a stem longer than 120 characters is cut to 100 and
-// followed by a hash of the whole name.
+// letters, digits and '.' made one '-'. A stem longer than 120 characters keeps its first and
+// its last words up to 50 characters each (what the method is, and its sequence length), with a
+// hash of the whole name between them.
 std::string similarity_id(std::string_view method);
 
 // The name of the ground-truth file of `tolerance` in a protocol whose own tolerance is `primary`.
