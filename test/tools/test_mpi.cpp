@@ -60,6 +60,14 @@ void expect_same_as_reference(const fs::path& out) {
     EXPECT_EQ(read_text(expert_file(out, block)), read_text(expert_file(kReference, block))) << "expert " << block;
   for (const auto& entry : fs::directory_iterator(kReference / "counts"))
     EXPECT_EQ(read_text(out / "counts" / entry.path().filename()), read_text(entry.path())) << entry.path().filename();
+  // The similarity matrices, gathered from every rank's columns, byte for byte.
+  std::size_t matrices = 0;
+  for (const auto& entry : fs::directory_iterator(kReference / "similarity")) {
+    ++matrices;
+    EXPECT_EQ(read_text(out / "similarity" / entry.path().filename()), read_text(entry.path())) << entry.path().filename();
+  }
+  EXPECT_GT(matrices, 0u);
+  EXPECT_EQ(read_text(out / "ground_truth.npy"), read_text(kReference / "ground_truth.npy"));
 }
 
 fs::path fresh(const std::string& name) {
