@@ -610,8 +610,12 @@ void VprPipeline::evaluate() {
   // time on rank 0), with whether its float32 scores give the method's answers.
   SimilarityFiles similarity_files(out_);
   double similarity_seconds = 0.0;  // rank 0's time for them, logged
+  std::size_t similarity_moved = 0;
+  double similarity_largest_move = 0.0;
   const auto write_similarity = [&](Scored& scored, const SimilarityMatrix& similarity) {
     const auto started = Clock::now();
+    similarity_moved += similarity.moved;
+    similarity_largest_move = std::max(similarity_largest_move, similarity.largest_move);
     scored.similarity_file = similarity_files.write(scored.method, similarity);
     for (const ReportTruth& t : truths)
       scored.reproduces.push_back(same_answers(evaluate_similarity(similarity, t.truth),
@@ -816,8 +820,10 @@ void VprPipeline::evaluate() {
                           NEUROSHARD_VERSION, m.kind, m.input, m.regularised, m.sequence_length, m.recommended,
                           m.similarity_file, truth_file, m.reproduces[t]});
   }
-  spdlog::info("evaluate: {} similarity matrices ({} x {}) and {} ground truths written to {} in {:.1f} s",
-               methods.size(), n, n, truths.size(), out_.string(), similarity_seconds);
+  spdlog::info("evaluate: {} similarity matrices ({} x {}) and {} ground truths written to {} in {:.1f} s; to keep "
+               "the order of the scores in float32, {} distinct scores took a float above their nearest (by at most {:.2g})",
+               methods.size(), n, n, truths.size(), out_.string(), similarity_seconds, similarity_moved,
+               similarity_largest_move);
   for (const MethodResult& r : results_)
     if (!r.similarity_reproduces)
       spdlog::warn("{}: its scores rounded to float32 in {} give other answers than the reported ones", r.method,

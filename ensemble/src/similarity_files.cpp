@@ -6,7 +6,6 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/npy_file.hpp"
@@ -20,40 +19,35 @@ SimilarityMatrix similarity_matrix(const Eigen::MatrixXd& scores, const std::vec
   const auto queries = static_cast<std::size_t>(scores.rows()), places = static_cast<std::size_t>(scores.cols());
   if (!silent.empty() && silent.size() != queries)
     fail_parameter("similarity_matrix: {} silent flags for {} queries", silent.size(), queries);
-  const auto answered = [&](std::size_t q) { return silent.empty() || !silent[q]; };
-  // Every answered score from the lowest up: a score whose nearest float is not above the float
-  // of the score below it takes the next float up, so that the float32 matrix ranks exactly as
-  // the doubles (a tie never appears or disappears). Only those moved up are remembered.
-  std::vector<double> sorted;
-  sorted.reserve(places * queries);
-  for (std::size_t q = 0; q < queries; ++q)
-    if (answered(q))
-      for (std::size_t p = 0; p < places; ++p) {
-        const double v = scores(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(p));
-        if (!std::isfinite(v)) fail_parameter("similarity_matrix: score of query {}, place {} is {}", q, p, v);
-        sorted.push_back(v);
-      }
-  std::sort(sorted.begin(), sorted.end());
-  std::unordered_map<double, float> moved;
-  float below = -std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < sorted.size(); ++i) {
-    if (i > 0 && sorted[i] == sorted[i - 1]) continue;
-    float f = static_cast<float>(sorted[i]);
-    if (f <= below) {
-      f = std::nextafter(below, std::numeric_limits<float>::infinity());
-      moved.emplace(sorted[i], f);
-    }
-    below = f;
-  }
-  sorted = {};
   SimilarityMatrix s{places, queries, std::vector<float>(places * queries, -std::numeric_limits<float>::infinity())};
+  // The answered cells from the lowest score up: equal scores get the same float, and a score
+  // whose nearest float is not above the previous score's takes the next float up, so that the
+  // float32 matrix ranks exactly as the doubles (a tie never appears or disappears).
+  std::vector<std::pair<double, std::size_t>> cells;  // score, index p * queries + q
+  cells.reserve(places * queries);
   for (std::size_t q = 0; q < queries; ++q) {
-    if (!answered(q)) continue;
+    if (!silent.empty() && silent[q]) continue;
     for (std::size_t p = 0; p < places; ++p) {
       const double v = scores(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(p));
-      const auto up = moved.empty() ? moved.end() : moved.find(v);
-      s.values[p * queries + q] = up == moved.end() ? static_cast<float>(v) : up->second;
+      if (!std::isfinite(v)) fail_parameter("similarity_matrix: score of query {}, place {} is {}", q, p, v);
+      cells.emplace_back(v, p * queries + q);
     }
+  }
+  std::sort(cells.begin(), cells.end());
+  float below = -std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto [v, at] = cells[i];
+    float f = below;
+    if (i == 0 || v != cells[i - 1].first) {
+      f = static_cast<float>(v);
+      if (f <= below) {
+        f = std::nextafter(below, std::numeric_limits<float>::infinity());
+        ++s.moved;
+        s.largest_move = std::max(s.largest_move, static_cast<double>(f) - static_cast<double>(static_cast<float>(v)));
+      }
+    }
+    s.values[at] = f;
+    below = f;
   }
   return s;
 }

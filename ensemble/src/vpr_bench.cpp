@@ -39,9 +39,10 @@ std::vector<fs::path> integer_named_images(const fs::path& folder) {
                 "names)",
                 folder.string(), entry.path().filename().string());
     const auto [at, added] = images.emplace(std::stoull(stem), entry.path());
-    if (!added)
-      fail_data("{}: images {} and {} are named by the same integer", folder.string(), at->second.filename().string(),
-                entry.path().filename().string());
+    if (!added) {
+      const auto names = std::minmax(at->second.filename().string(), entry.path().filename().string());
+      fail_data("{}: images {} and {} are named by the same integer", folder.string(), names.first, names.second);
+    }
   }
   if (images.empty()) fail_data("{} holds no image named by an integer", folder.string());
   std::vector<fs::path> files;
@@ -99,11 +100,22 @@ ProtocolConfig vpr_bench_protocol(const VprBenchFolder& data, ProtocolConfig met
   c.protocol = vpr_bench_protocol_name(data);
   c.file = data.folder;
   c.data_root = data.folder;
-  fs::create_directories(lists_folder);
-  write_file_atomically(lists_folder / "reference.txt", list_text(data.references));
-  write_file_atomically(lists_folder / "query.txt", list_text(data.queries));
-  c.references = {TraverseSpec{{}, "*", fs::absolute(lists_folder / "reference.txt")}};
-  c.query = TraverseSpec{{}, "*", fs::absolute(lists_folder / "query.txt")};
+  // With one extension, the folders themselves (every image of it has an integer name, so the
+  // place order is the integer order); otherwise lists of the images, written to lists_folder.
+  std::string extension = data.references.front().extension().string();
+  for (const auto* files : {&data.references, &data.queries})
+    for (const fs::path& file : *files)
+      if (file.extension().string() != extension) extension.clear();
+  if (!extension.empty()) {
+    c.references = {TraverseSpec{"ref", "*" + extension, {}}};
+    c.query = TraverseSpec{"query", "*" + extension, {}};
+  } else {
+    fs::create_directories(lists_folder);
+    write_file_atomically(lists_folder / "reference.txt", list_text(data.references));
+    write_file_atomically(lists_folder / "query.txt", list_text(data.queries));
+    c.references = {TraverseSpec{{}, "*", fs::absolute(lists_folder / "reference.txt")}};
+    c.query = TraverseSpec{{}, "*", fs::absolute(lists_folder / "query.txt")};
+  }
   c.frame_filter.reset();
   const std::size_t places = data.references.size();
   const std::size_t calibration = vpr_bench_calibration_places(places);

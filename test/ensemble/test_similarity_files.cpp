@@ -47,6 +47,8 @@ TEST(SimilarityMatrix, ScoresThatRoundToOneFloatKeepTheirOrderAndTiesStayTies) {
   EXPECT_GT(at(s, 0, 0), at(s, 1, 0));  // a > b
   EXPECT_GT(at(s, 3, 0), at(s, 0, 0));  // c > a
   EXPECT_EQ(at(s, 3, 0), std::nextafter(std::nextafter(float(b), 1.f), 1.f));
+  EXPECT_EQ(s.moved, 2u);  // a and c
+  EXPECT_EQ(s.largest_move, double(at(s, 3, 0)) - double(float(b)));
 }
 
 TEST(SimilarityMatrix, SilentQueriesAreMinusInfinityAndEvaluateAsSilent) {

@@ -82,8 +82,8 @@ def errors(program, corridor, work):
         if done.returncode != 1 or expected not in message or str(folder) not in message:
             failures.append(f"{name}: status {done.returncode}, last line {message!r}; expected status 1 naming "
                             f"{folder} and saying {expected!r}")
-        if (out / "experts").exists():
-            failures.append(f"{name}: experts were trained before the ground truth was refused")
+        if out.exists():
+            failures.append(f"{name}: {out} was written although the folder was refused")
     return failures
 
 

@@ -32,6 +32,9 @@ namespace neuroshard::ensemble {
 struct SimilarityMatrix {
   std::size_t places = 0, queries = 0;
   std::vector<float> values;  // row-major: values[p * queries + q]
+  // The distinct scores that took a float above their nearest one, and the largest such move.
+  std::size_t moved = 0;
+  double largest_move = 0.0;
 };
 
 // From a score matrix (queries x places, as evaluate() takes it) and its silent queries (may be

@@ -38,7 +38,8 @@ std::size_t vpr_bench_calibration_places(std::size_t places);
 std::string vpr_bench_protocol_name(const VprBenchFolder& data);
 
 // The protocol vpr_bench_protocol_name() on the folder with the method of `method` (every section
-// but protocol, [data], [places] and [ground_truth]): writes the image lists it reads to
+// but protocol, [data], [places] and [ground_truth]). The folders are read as they are when all
+// their images have one extension; otherwise the lists of images it reads are written to
 // lists_folder (reference.txt, query.txt).
 ProtocolConfig vpr_bench_protocol(const VprBenchFolder& data, ProtocolConfig method,
                                   const std::filesystem::path& lists_folder);
