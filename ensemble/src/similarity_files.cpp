@@ -20,34 +20,36 @@ SimilarityMatrix similarity_matrix(const Eigen::MatrixXd& scores, const std::vec
   if (!silent.empty() && silent.size() != queries)
     fail_parameter("similarity_matrix: {} silent flags for {} queries", silent.size(), queries);
   SimilarityMatrix s{places, queries, std::vector<float>(places * queries, -std::numeric_limits<float>::infinity())};
-  // The answered cells from the lowest score up: equal scores get the same float, and a score
-  // whose nearest float is not above the previous score's takes the next float up, so that the
-  // float32 matrix ranks exactly as the doubles (a tie never appears or disappears).
-  std::vector<std::pair<double, std::size_t>> cells;  // score, index p * queries + q
-  cells.reserve(places * queries);
+  // Each query's places from the lowest score up: equal scores get the same float, and a score
+  // whose nearest float is not above the one below it takes the next float up, so that every
+  // query ranks its places in float32 exactly as in double (a tie never appears or disappears).
+  // Within one query the scores are far sparser than the floats, so a move is a step or two;
+  // across the whole matrix they are not (SAD's 5 million distinct scores), so the queries are
+  // taken one at a time.
+  std::vector<std::pair<double, std::size_t>> column(places);  // score, place
   for (std::size_t q = 0; q < queries; ++q) {
     if (!silent.empty() && silent[q]) continue;
     for (std::size_t p = 0; p < places; ++p) {
       const double v = scores(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(p));
       if (!std::isfinite(v)) fail_parameter("similarity_matrix: score of query {}, place {} is {}", q, p, v);
-      cells.emplace_back(v, p * queries + q);
+      column[p] = {v, p};
     }
-  }
-  std::sort(cells.begin(), cells.end());
-  float below = -std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const auto [v, at] = cells[i];
-    float f = below;
-    if (i == 0 || v != cells[i - 1].first) {
-      f = static_cast<float>(v);
-      if (f <= below) {
-        f = std::nextafter(below, std::numeric_limits<float>::infinity());
-        ++s.moved;
-        s.largest_move = std::max(s.largest_move, static_cast<double>(f) - static_cast<double>(static_cast<float>(v)));
+    std::sort(column.begin(), column.end());
+    float below = -std::numeric_limits<float>::infinity();
+    for (std::size_t i = 0; i < places; ++i) {
+      const auto [v, p] = column[i];
+      float f = below;
+      if (i == 0 || v != column[i - 1].first) {
+        f = static_cast<float>(v);
+        if (f <= below) {
+          f = std::nextafter(below, std::numeric_limits<float>::infinity());
+          ++s.moved;
+          s.largest_move = std::max(s.largest_move, static_cast<double>(f) - static_cast<double>(static_cast<float>(v)));
+        }
       }
+      s.values[p * queries + q] = f;
+      below = f;
     }
-    s.values[at] = f;
-    below = f;
   }
   return s;
 }

@@ -11,10 +11,13 @@
 //   ground_truth_soft / _strict  the second tolerance a protocol reports, when it is wider /
 //   <suffix>.npy                 narrower than the protocol's
 // Each score is rounded from double to the nearest float32, except that where two different
-// scores of a matrix would round to one float32 the higher takes the next float32 up (as many
-// steps as it needs): the file ranks places and queries exactly as the doubles did, so a tool
-// that ranks by it (ties to the lower place index, metrics.hpp) gets the entry's figures; each
-// entry also says whether that was checked true.
+// scores of one query would round to one float32 the higher takes the next float32 up (as many
+// steps as it needs, a step or two): every query ranks its places in the file exactly as in
+// double, so a tool that ranks by it (ties to the lower place index, metrics.hpp) gets the
+// entry's predictions, ties, P@100R and R@N; each entry also says whether that was checked true.
+// Across queries the scores are only rounded, so a precision-recall curve from the file (which
+// compares the queries' best scores) may differ from the entry's where two queries' best scores
+// are within a float32 step.
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -32,7 +35,7 @@ namespace neuroshard::ensemble {
 struct SimilarityMatrix {
   std::size_t places = 0, queries = 0;
   std::vector<float> values;  // row-major: values[p * queries + q]
-  // The distinct scores that took a float above their nearest one, and the largest such move.
+  // The distinct scores of a query that took a float above their nearest one, and the largest move.
   std::size_t moved = 0;
   double largest_move = 0.0;
 };
