@@ -10,7 +10,9 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/ensemble/atomic_file.hpp"
+#include "neuroshard/ensemble/method_names.hpp"
 #include "neuroshard/ensemble/result_file.hpp"
+#include "neuroshard/ensemble/similarity_files.hpp"
 
 namespace neuroshard::ensemble {
 namespace {
@@ -39,6 +41,11 @@ nlohmann::ordered_json entry_to_json(const MethodResult& result) {
   entry["sequence_length"] = result.sequence_length;
   entry["recommended"] = result.recommended;
   entry["ground_truth"] = result.ground_truth;
+  if (!result.similarity_file.empty()) {
+    entry["similarity_file"] = result.similarity_file;
+    entry["ground_truth_file"] = result.ground_truth_file;
+    entry["similarity_reproduces"] = result.similarity_reproduces;
+  }
   entry["queries"] = evaluation.queries;
   entry["places"] = evaluation.places;
   entry["silent_queries"] = evaluation.silent;
@@ -396,9 +403,13 @@ std::string comparison_table(std::span<const MethodResult> results) {
   const std::vector<std::string> header{"protocol", "method", "queries", "P@100R %", "R@5 %", "R@10 %", "R@25 %",
                                         "AUC %",    "R@100P %", "ties",  "silent"};
   std::vector<std::vector<std::string>> rows{header};
-  for (const MethodResult& result : results) {
+  std::vector<std::string> methods;
+  for (const MethodResult& result : results) methods.push_back(result.method);
+  const ShortNames shown = short_method_names(methods);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const MethodResult& result = results[i];
     const Evaluation& e = result.evaluation;
-    rows.push_back({result.protocol, result.method, std::to_string(e.queries), percent(e.p_at_100r), percent(e.recall_at(5)),
+    rows.push_back({result.protocol, shown.names[i], std::to_string(e.queries), percent(e.p_at_100r), percent(e.recall_at(5)),
                     percent(e.recall_at(10)), percent(e.recall_at(25)), percent(e.pr_auc), percent(e.recall_at_100p),
                     std::to_string(e.ties), std::to_string(e.silent)});
   }
@@ -421,7 +432,7 @@ std::string comparison_table(std::span<const MethodResult> results) {
   for (const std::size_t width : widths) total_width += width;
   table += std::string(total_width, '-') + '\n';
   for (std::size_t r = 1; r < rows.size(); ++r) table += format_row(rows[r]);
-  return table;
+  return table + legend_text(shown);
 }
 
 std::string pr_curve_svg(std::span<const MethodResult> results) { return render_svg(pr_chart(results)); }
@@ -487,6 +498,7 @@ void remove_report(const std::filesystem::path& folder, std::string_view suffix)
     std::filesystem::remove(file, error);
     if (error) throw Error(fmt::format("cannot remove '{}': {}", file.string(), error.message()));
   }
+  remove_similarity_files(folder, suffix);
 }
 
 }  // namespace neuroshard::ensemble
