@@ -111,12 +111,7 @@ class MatrixProjection final : public ProjectionBase {
   static constexpr bool batches = BatchingRule<Rule>;
 
   MatrixProjection(PopulationBase& source, PopulationBase& target, std::string_view port, SynapseMatrix matrix,
-                   Rule rule = {})
-      : ProjectionBase(source, target, port), matrix_(std::move(matrix)), rule_(std::move(rule)) {
-    if (matrix_.sources() != source.size() || matrix_.targets() != target.size())
-      fail_parameter("projection {} -> {}: synapse matrix is {}x{}, expected {}x{} (source size x target size)",
-                     source.name(), target.name(), matrix_.sources(), matrix_.targets(), source.size(), target.size());
-  }
+                   Rule rule = {});
 
   SynapseMatrix& matrix() { return matrix_; }
   const SynapseMatrix& matrix() const { return matrix_; }
@@ -167,46 +162,9 @@ class MatrixProjection final : public ProjectionBase {
     for (std::size_t k = 0; k < w.size(); k += kLine) __builtin_prefetch(w.data() + k, 0, 1);
   }
 
-  void deliver_pre(const StepContext& ctx) override {
-    if (first_step_ == kNotYet) {
-      first_step_ = ctx.step;
-      if constexpr (defers_to_rows)
-        if (whole_rows_) rule_.defer_post_to_rows(matrix_);
-    }
-    const bool learn = plastic && ctx.learning;
-    if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
-    if (whole_rows_) {
-      if (static_weights_mode_)
-        deliver_static_rows(ctx.step);
-      else
-        deliver_learning_rows(ctx);
-    } else if (static_weights_mode_) {
-      deliver_static(ctx.step);
-    } else if (batches_learning()) {
-      deliver_learning_batched(ctx);
-    } else {
-      deliver_learning(ctx);
-    }
-  }
-
-  void deliver_post(const StepContext& ctx) override {
-    if constexpr (plastic) {
-      if (!ctx.learning || target_.spikes().empty()) return;
-      if (!whole_rows_) tell_arrivals(ctx.step);
-      for (Index j : target_.spikes()) {
-        if (batches_learning())
-          post_in_batch(j, ctx.step);
-        else
-          rule_.on_post(matrix_, j, ctx.step);
-      }
-    }
-  }
-
-  void settle() override {
-    if (!whole_rows_) tell_arrivals(learned_through_);  // none in flight in static mode
-    if (batches_learning()) undo_beyond(learned_through_);
-    if constexpr (defers_to_rows) rule_.settle(matrix_);
-  }
+  void deliver_pre(const StepContext& ctx) override;
+  void deliver_post(const StepContext& ctx) override;
+  void settle() override;
 
  private:
   // Learning mode: the source spikes in flight from in_flight_head_ on, oldest first. A spike of
@@ -800,5 +758,66 @@ class MatrixProjection final : public ProjectionBase {
   std::size_t logged_ = 0;
   std::vector<Affected> affected_;  // scratch of post_in_batch
 };
+
+// The constructor and the three phase functions are defined outside the class, so that they are
+// not inline: for the rules the library ships (StaticWeights here, TraceStdp in
+// models/trace_stdp.hpp) the explicit instantiation declarations below keep a user's build from
+// compiling them, and the library's compiled code runs, whatever the user's compiler flags.
+// A user's own rule instantiates them from here.
+template <PlasticityRule Rule>
+MatrixProjection<Rule>::MatrixProjection(PopulationBase& source, PopulationBase& target, std::string_view port,
+                                         SynapseMatrix matrix, Rule rule)
+    : ProjectionBase(source, target, port), matrix_(std::move(matrix)), rule_(std::move(rule)) {
+  if (matrix_.sources() != source.size() || matrix_.targets() != target.size())
+    fail_parameter("projection {} -> {}: synapse matrix is {}x{}, expected {}x{} (source size x target size)",
+                   source.name(), target.name(), matrix_.sources(), matrix_.targets(), source.size(), target.size());
+}
+
+template <PlasticityRule Rule>
+void MatrixProjection<Rule>::deliver_pre(const StepContext& ctx) {
+  if (first_step_ == kNotYet) {
+    first_step_ = ctx.step;
+    if constexpr (defers_to_rows)
+      if (whole_rows_) rule_.defer_post_to_rows(matrix_);
+  }
+  const bool learn = plastic && ctx.learning;
+  if (learn == static_weights_mode_) switch_mode(ctx.step, !learn);
+  if (whole_rows_) {
+    if (static_weights_mode_)
+      deliver_static_rows(ctx.step);
+    else
+      deliver_learning_rows(ctx);
+  } else if (static_weights_mode_) {
+    deliver_static(ctx.step);
+  } else if (batches_learning()) {
+    deliver_learning_batched(ctx);
+  } else {
+    deliver_learning(ctx);
+  }
+}
+
+template <PlasticityRule Rule>
+void MatrixProjection<Rule>::deliver_post(const StepContext& ctx) {
+  if constexpr (plastic) {
+    if (!ctx.learning || target_.spikes().empty()) return;
+    if (!whole_rows_) tell_arrivals(ctx.step);
+    for (Index j : target_.spikes()) {
+      if (batches_learning())
+        post_in_batch(j, ctx.step);
+      else
+        rule_.on_post(matrix_, j, ctx.step);
+    }
+  }
+}
+
+template <PlasticityRule Rule>
+void MatrixProjection<Rule>::settle() {
+  if (!whole_rows_) tell_arrivals(learned_through_);  // none in flight in static mode
+  if (batches_learning()) undo_beyond(learned_through_);
+  if constexpr (defers_to_rows) rule_.settle(matrix_);
+}
+
+// Compiled into the library (core/src/matrix_projection.cpp).
+extern template class MatrixProjection<StaticWeights>;
 
 }  // namespace neuroshard

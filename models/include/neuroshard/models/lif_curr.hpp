@@ -39,45 +39,13 @@ struct LifCurr {
     AlignedVector<std::int32_t> refractory_left;
   };
 
-  static Constants derive(const Parameters& p, double dt) {
-    require_positive("r_m_mohm", p.r_m_mohm);
-    return {float(decay_factor(p.membrane, p.tau_m_ms, dt, "tau_m_ms")),
-            float(p.e_rest_mv),
-            float(p.r_m_mohm),
-            float(p.i_offset_na),
-            float(decay_factor(p.synapse, p.tau_syn_ms, dt, "tau_syn_ms")),
-            float(p.v_reset_mv),
-            float(p.v_thresh_mv),
-            duration_steps(p.refractory_ms, dt, "refractory_ms")};
-  }
-
-  static State initial_state(const Parameters& p, std::size_t n) {
-    return {AlignedVector<float>(n, float(p.v_init_mv)), AlignedVector<float>(n, 0.f),
-            AlignedVector<std::int32_t>(n, 0)};
-  }
-
-  static void integrate(State& s, const Constants& c, const StepContext&) {
-    for (std::size_t i = 0; i < s.v.size(); ++i) {
-      const std::int32_t left = s.refractory_left[i] > 0 ? s.refractory_left[i] - 1 : 0;
-      s.refractory_left[i] = left;
-      const float v_inf = c.e_rest + c.r_m * (s.i_syn[i] + c.i_offset);
-      const float next = v_inf + (s.v[i] - v_inf) * c.membrane_factor;
-      s.v[i] = left > 0 ? s.v[i] : next;
-      s.i_syn[i] *= c.syn_decay;
-    }
-  }
-
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    for (std::size_t i = 0; i < s.v.size(); ++i)
-      if (s.v[i] > c.v_thresh && s.refractory_left[i] == 0) spikes.push_back(static_cast<Index>(i));
-  }
-
-  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    for (Index i : spiked) {
-      s.v[i] = c.v_reset;
-      s.refractory_left[i] = c.refractory_steps;
-    }
-  }
+  // The phase functions are compiled into the library (models/src/lif_curr.cpp), so that they run
+  // as the library's build made them whatever the flags of the program using them.
+  static Constants derive(const Parameters& p, double dt);
+  static State initial_state(const Parameters& p, std::size_t n);
+  static void integrate(State& s, const Constants& c, const StepContext& ctx);
+  static void threshold(State& s, const Constants& c, const StepContext& ctx, std::vector<Index>& spikes);
+  static void reset(State& s, const Constants& c, const StepContext& ctx, std::span<const Index> spiked);
 
   static float* port(State& s, std::size_t) { return s.i_syn.data(); }
   static double read(const State& s, std::size_t variable, Index i) { return variable == 0 ? s.v[i] : s.i_syn[i]; }
