@@ -28,4 +28,4 @@ if(NEUROSHARD_SANITIZE)
                                                     -fno-sanitize-recover=undefined)
   target_link_options(neuroshard_flags INTERFACE -fsanitize=address,undefined)
 endif()
-install(TARGETS neuroshard_flags EXPORT neuroshardTargets)
+install(TARGETS neuroshard_flags EXPORT neuroshard_core_targets)  # every component links it
