@@ -136,13 +136,7 @@ std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, b
 
 void ExpertNetwork::normalise_weights() { models::normalise_incoming(plastic().matrix(), config_.normalisation_total); }
 
-Eigen::MatrixXf ExpertNetwork::weights() const {
-  const SynapseMatrix& m = plastic().matrix();
-  Eigen::MatrixXf w(static_cast<Eigen::Index>(m.sources()), static_cast<Eigen::Index>(m.targets()));
-  const auto values = m.weights();
-  for (std::uint32_t k = 0; k < m.size(); ++k) w(m.source(k), m.target(k)) = values[k];
-  return w;
-}
+Eigen::MatrixXf ExpertNetwork::weights() const { return models::dense_weights(plastic().matrix()); }
 
 std::vector<float> ExpertNetwork::theta_mv() const {
   std::vector<float> theta(config_.excitatory);

@@ -40,6 +40,27 @@ TEST(Monitors, SpikeCountsPerNeuronAndRestart) {
   EXPECT_EQ(counts.total(), 3u);
 }
 
+// A window that leaves out what follows it (an image's spikes without the rest after it): the
+// steps run while paused are not counted, the counts are kept, and restart() counts again.
+TEST(Monitors, SpikeCountsLeaveOutTheStepsRunWhilePaused) {
+  Partition p({.dt_ms = kDt});
+  auto& source = p.add_population<SpikeListSource>("source", 4, script_parameters());
+  auto& counts = p.monitor_spike_counts(source);
+  p.run_steps(4);  // steps 0..3: sources 0, 2 at 0; 1, 2 at 3
+  counts.pause();
+  EXPECT_FALSE(counts.counting());
+  p.run_steps(6);  // steps 4..9, left out: 2 at 4; 0, 1, 2 at 9
+  EXPECT_EQ(std::vector<std::uint32_t>(counts.counts().begin(), counts.counts().end()),
+            (std::vector<std::uint32_t>{1, 1, 2, 0}));
+  counts.restart();  // zeroes and counts again
+  EXPECT_TRUE(counts.counting());
+  EXPECT_EQ(counts.total(), 0u);
+  counts.pause();
+  counts.resume();
+  p.run_steps(10);
+  EXPECT_EQ(counts.total(), 0u);  // the script has no spike after step 9
+}
+
 TEST(Monitors, FirstSpikesAreCountedFromTheRestartStep) {
   Partition p({.dt_ms = kDt});
   auto& source = p.add_population<SpikeListSource>("source", 4, script_parameters());

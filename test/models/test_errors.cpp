@@ -91,6 +91,34 @@ TEST(ModelErrors, EulerTimeConstantShorterThanTheStep) {
   EXPECT_NO_THROW(partition.add_population<LifCond>("inh", 2, p));
 }
 
+// A time constant equal to dt makes the forward-Euler factor 1 - dt / tau exactly 0: refused as a
+// shorter one is, naming the parameter, for every variable the shipped models step by Euler.
+TEST(ModelErrors, EulerTimeConstantEqualToTheStep) {
+  Partition partition;  // dt = 0.1 ms
+  const auto equal_to_dt = [](const char* name) {
+    return AllOf(HasSubstr(name), HasSubstr("= 0.1 ms equals dt = 0.1 ms"), HasSubstr("would be 0"));
+  };
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, {.tau_gi_ms = 0.1}); }),
+              AllOf(equal_to_dt("tau_gi_ms"), HasSubstr("'inh'"), HasSubstr("Exponential")));
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, {.tau_ge_ms = 0.1}); }),
+              equal_to_dt("tau_ge_ms"));
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCond>("inh", 2, {.tau_m_ms = 0.1}); }),
+              equal_to_dt("tau_m_ms"));
+  EXPECT_THAT(
+      message_of<ParameterError>([&] { partition.add_population<LifCondAdaptive>("exc", 2, {.tau_m_ms = 0.1}); }),
+      equal_to_dt("tau_m_ms"));
+  EXPECT_THAT(
+      message_of<ParameterError>([&] { partition.add_population<LifCondAdaptive>("exc", 2, {.tau_theta_ms = 0.1}); }),
+      equal_to_dt("tau_theta_ms"));
+  EXPECT_THAT(message_of<ParameterError>([&] { partition.add_population<LifCurr>("curr", 2, {.tau_m_ms = 0.1}); }),
+              AllOf(equal_to_dt("tau_m_ms"), HasSubstr("'curr'")));
+  // The exact decay has no such factor: fine at tau = dt.
+  EXPECT_NO_THROW(partition.add_population<LifCond>("exact", 2, {.tau_gi_ms = 0.1, .conductances = Integration::Exponential}));
+  EXPECT_NO_THROW(partition.add_population<LifCurr>("exact_curr", 2, {.tau_syn_ms = 0.1}));  // synapse: Exponential
+  // Just above dt, Euler is allowed.
+  EXPECT_NO_THROW(partition.add_population<LifCond>("slower", 2, {.tau_gi_ms = 0.1000001}));
+}
+
 TEST(ModelErrors, MembraneTimeConstantShorterThanTheStep) {
   // The conductance membranes are stepped by forward Euler whatever the conductances' method.
   Partition partition;  // dt = 0.1 ms

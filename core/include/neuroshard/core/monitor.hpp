@@ -21,14 +21,25 @@ class Monitor {
   virtual bool samples_every_step() const { return false; }
 };
 
-// Spike count per neuron since the last restart() (a counting window).
+// Spike count per neuron since the last restart() (a counting window), leaving out the steps run
+// while paused. restart() before an image and pause() after it count the image's spikes alone,
+// not those of the rest that follows it (the reference counts both: restart() only).
 class SpikeCountMonitor final : public Monitor {
  public:
   explicit SpikeCountMonitor(const PopulationBase& population) : population_(population), counts_(population.size()) {}
   void record(const StepContext&) override {
+    if (!counting_) return;
     for (Index i : population_.spikes()) ++counts_[i];
   }
-  void restart() { std::fill(counts_.begin(), counts_.end(), 0u); }
+  // Zeroes the counts and counts from the next step on (paused or not before).
+  void restart() {
+    std::fill(counts_.begin(), counts_.end(), 0u);
+    counting_ = true;
+  }
+  // Stops counting, keeping the counts, until resume() or restart().
+  void pause() { counting_ = false; }
+  void resume() { counting_ = true; }
+  bool counting() const { return counting_; }
   std::span<const std::uint32_t> counts() const { return counts_; }
   std::uint64_t total() const {
     std::uint64_t sum = 0;
@@ -39,6 +50,7 @@ class SpikeCountMonitor final : public Monitor {
  private:
   const PopulationBase& population_;
   std::vector<std::uint32_t> counts_;
+  bool counting_ = true;
 };
 
 // The step of each neuron's first spike since the last restart(from), counted from `from`

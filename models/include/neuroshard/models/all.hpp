@@ -10,4 +10,5 @@
 #include "neuroshard/models/poisson_source.hpp"
 #include "neuroshard/models/spike_list_source.hpp"
 #include "neuroshard/models/trace_stdp.hpp"
+#include "neuroshard/models/weight_matrix.hpp"
 #include "neuroshard/models/weight_normalisation.hpp"

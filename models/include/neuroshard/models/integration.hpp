@@ -14,13 +14,18 @@ enum class Integration {
   Exponential,  // x *= exp(-dt / tau): exact for the decay
 };
 
-// Refuses a time constant (named `what`) that forward Euler cannot step with dt: the step would
-// overshoot the fixed point.
+// Refuses a time constant (named `what`) that forward Euler cannot step with dt: shorter than dt,
+// the step would overshoot the fixed point; equal to it, the factor 1 - dt / tau is 0 and the
+// variable would drop to its fixed point in one step whatever tau says.
 inline void require_euler_stable(std::string_view what, double tau_ms, double dt_ms) {
   require_positive(what, tau_ms);
   if (dt_ms > tau_ms)
     fail_parameter("{} = {} ms is shorter than dt = {} ms: forward Euler would be unstable "
                    "(use Integration::Exponential or a smaller dt)", what, tau_ms, dt_ms);
+  if (dt_ms == tau_ms)
+    fail_parameter("{} = {} ms equals dt = {} ms: the forward-Euler factor 1 - dt / tau would be 0, so the "
+                   "variable would reach its fixed point in one step (use Integration::Exponential or a smaller dt)",
+                   what, tau_ms, dt_ms);
 }
 
 // Per-step factor of a decay with time constant tau_ms; validates tau (named `what`).
