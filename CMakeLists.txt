@@ -52,4 +52,5 @@ if(NEUROSHARD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+include(cmake/DataFiles.cmake)
 include(cmake/Install.cmake)

@@ -4,16 +4,14 @@
 
 #include <utility>
 
-#ifndef NEUROSHARD_DEFAULT_CONFIG
-#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
-#endif
+#include "neuroshard/core/data_directory.hpp"
 
 namespace neuroshard::tools {
 
 namespace fs = std::filesystem;
 
 fs::path config_path(const std::string& config_option) {
-  return config_option.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(config_option);
+  return config_option.empty() ? data_directory() / "configs" / "default.toml" : fs::path(config_option);
 }
 
 ensemble::ProtocolConfig load_command_config(const fs::path& file, const std::string& data_root_option,

@@ -14,7 +14,8 @@
 
 namespace neuroshard::tools {
 
-// The file of --config, or the embedded default data set when the option is not given.
+// The file of --config, or the embedded default data set's when the option is not given
+// (configs/default.toml in the data folder: data_directory(), core/data_directory.hpp).
 std::filesystem::path config_path(const std::string& config_option);
 
 // The protocol configuration in `file`, its data paths relative to --data-root when that is given,

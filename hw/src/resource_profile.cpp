@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "neuroshard/core/data_directory.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 
 namespace neuroshard::hw {
@@ -178,10 +179,7 @@ ResourceProfile load_profile(const std::filesystem::path& file) {
   return parse_profile(document, file.string());
 }
 
-std::filesystem::path builtin_profile_directory() {
-  const std::filesystem::path source = NEUROSHARD_HW_PROFILE_DIR;
-  return std::filesystem::exists(source) ? source : std::filesystem::path(NEUROSHARD_HW_INSTALLED_PROFILE_DIR);
-}
+std::filesystem::path builtin_profile_directory() { return data_directory() / "profiles"; }
 
 ResourceProfile builtin_profile(std::string_view name) {
   const auto file = builtin_profile_directory() / (std::string(name) + ".json");

@@ -88,8 +88,8 @@ struct ResourceProfile {
 // Parses and validates a profile document; `origin` (a file name) prefixes every error.
 ResourceProfile parse_profile(const nlohmann::json& document, std::string_view origin);
 ResourceProfile load_profile(const std::filesystem::path& file);
-// The profiles shipped with neuroshard ("loihi1", "loihi2"), from the source tree or, once
-// installed, from <prefix>/share/neuroshard/profiles.
+// The profiles shipped with neuroshard ("loihi1", "loihi2"), from the profiles/ folder of the
+// data folder (data_directory(), core/data_directory.hpp): <prefix>/share/neuroshard/profiles.
 ResourceProfile builtin_profile(std::string_view name);
 std::filesystem::path builtin_profile_directory();
 
