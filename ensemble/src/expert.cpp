@@ -38,6 +38,20 @@ bool uses_mean_drive(const ExpertConfig& config, Pass pass) {
   return pass != Pass::Train && config.query.mode == QueryMode::MeanDrive;
 }
 
+namespace {
+
+// A population's parameters in a mean-drive network. That mode's default step (0.5 ms) equals
+// the reference's tau_gi: forward Euler then clears gi at every step, so inhibition lasts one
+// step, as the mode's figures were made; the models take a time constant equal to the step only
+// when asked to by name (Integration::EulerOrPulse).
+template <class Parameters>
+Parameters on_query_step(Parameters p) {
+  if (p.conductances == models::Integration::Euler) p.conductances = models::Integration::EulerOrPulse;
+  return p;
+}
+
+}  // namespace
+
 Step presentation_steps(const ExpertConfig& config, Pass pass) {
   if (uses_mean_drive(config, pass)) return TimeGrid(config.query.dt_ms).steps(config.query.stimulus_ms);
   const TimeGrid time(config.dt_ms);
@@ -65,8 +79,11 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
     drive_ = &partition_->add_population<models::RateSource>("input", config.inputs);
   else
     input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
-  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory, config.exc);
-  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
+  const bool mean_drive = uses_mean_drive(config, pass);
+  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory,
+                                                              mean_drive ? on_query_step(config.exc) : config.exc);
+  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory,
+                                                      mean_drive ? on_query_step(config.inh) : config.inh);
   if (drive_)
     partition_->connect(*drive_, *exc_, "ge", models::ExpectedDrive{model.weights});
   else

@@ -117,6 +117,12 @@ TEST(ModelErrors, EulerTimeConstantEqualToTheStep) {
   EXPECT_NO_THROW(partition.add_population<LifCurr>("exact_curr", 2, {.tau_syn_ms = 0.1}));  // synapse: Exponential
   // Just above dt, Euler is allowed.
   EXPECT_NO_THROW(partition.add_population<LifCond>("slower", 2, {.tau_gi_ms = 0.1000001}));
+  // Asked for by name, tau = dt is a one-step pulse: the factor 0. Otherwise the method is Euler.
+  EXPECT_NO_THROW(partition.add_population<LifCond>("pulse", 2, {.tau_gi_ms = 0.1, .conductances = Integration::EulerOrPulse}));
+  EXPECT_EQ(decay_factor(Integration::EulerOrPulse, 0.1, 0.1, "tau_gi_ms"), 0.0);
+  EXPECT_EQ(decay_factor(Integration::EulerOrPulse, 0.5, 0.1, "tau_gi_ms"), decay_factor(Integration::Euler, 0.5, 0.1, "tau_gi_ms"));
+  EXPECT_THAT(message_of<ParameterError>([] { decay_factor(Integration::EulerOrPulse, 0.05, 0.1, "tau_gi_ms"); }),
+              AllOf(HasSubstr("tau_gi_ms"), HasSubstr("shorter than dt")));
 }
 
 TEST(ModelErrors, MembraneTimeConstantShorterThanTheStep) {

@@ -10,8 +10,11 @@
 namespace neuroshard::models {
 
 enum class Integration {
-  Euler,        // x *= 1 - dt / tau: forward Euler, what the reference implementation uses
+  Euler,        // x *= 1 - dt / tau: forward Euler, what the reference implementation uses; tau > dt
   Exponential,  // x *= exp(-dt / tau): exact for the decay
+  // Forward Euler that also takes tau = dt, whose factor 0 makes whatever arrives last one step
+  // (a pulse). Euler refuses that tau, which is more often a mistake than meant.
+  EulerOrPulse,
 };
 
 // Refuses a time constant (named `what`) that forward Euler cannot step with dt: shorter than dt,
@@ -32,6 +35,7 @@ inline void require_euler_stable(std::string_view what, double tau_ms, double dt
 inline double decay_factor(Integration method, double tau_ms, double dt_ms, std::string_view what) {
   require_positive(what, tau_ms);
   if (method == Integration::Exponential) return std::exp(-dt_ms / tau_ms);
+  if (method == Integration::EulerOrPulse && tau_ms == dt_ms) return 0.0;  // = 1 - dt / tau
   require_euler_stable(what, tau_ms, dt_ms);
   return 1.0 - dt_ms / tau_ms;
 }
