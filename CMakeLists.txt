@@ -54,4 +54,5 @@ if(NEUROSHARD_BUILD_BENCH)
 endif()
 add_subdirectory(python)  # the Python module (NEUROSHARD_PYTHON)
 
+include(cmake/DataFiles.cmake)
 include(cmake/Install.cmake)

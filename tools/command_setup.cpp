@@ -4,9 +4,7 @@
 
 #include <utility>
 
-#ifndef NEUROSHARD_DEFAULT_CONFIG
-#define NEUROSHARD_DEFAULT_CONFIG "configs/default.toml"
-#endif
+#include "neuroshard/core/data_directory.hpp"
 
 namespace neuroshard::tools {
 
@@ -36,7 +34,7 @@ CommonOptionHandles add_common_options(CLI::App* command, CommonOptions& options
 }
 
 fs::path config_path(const std::string& config_option) {
-  return config_option.empty() ? fs::path(NEUROSHARD_DEFAULT_CONFIG) : fs::path(config_option);
+  return config_option.empty() ? data_directory() / "configs" / "default.toml" : fs::path(config_option);
 }
 
 fs::path recommended_config_path() { return config_path("").parent_path() / "recommended" / "nordland-mini.toml"; }

@@ -43,7 +43,8 @@ struct CommonOptionHandles {
 CommonOptionHandles add_common_options(CLI::App* command, CommonOptions& options, bool& verbose,
                                        const CommonHelp& help = {});
 
-// The file of --config, or the embedded default data set when the option is not given.
+// The file of --config, or the embedded default data set's when the option is not given
+// (configs/default.toml in the data folder: data_directory(), core/data_directory.hpp).
 std::filesystem::path config_path(const std::string& config_option);
 
 // The recommended method's configuration beside the default one (configs/recommended/): its

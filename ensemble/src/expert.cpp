@@ -38,6 +38,20 @@ bool uses_mean_drive(const ExpertConfig& config, Pass pass) {
   return pass != Pass::Train && config.query.mode == QueryMode::MeanDrive;
 }
 
+namespace {
+
+// A population's parameters in a mean-drive network. That mode's default step (0.5 ms) equals
+// the reference's tau_gi: forward Euler then clears gi at every step, so inhibition lasts one
+// step, as the mode's figures were made; the models take a time constant equal to the step only
+// when asked to by name (Integration::EulerOrPulse).
+template <class Parameters>
+Parameters on_query_step(Parameters p) {
+  if (p.conductances == models::Integration::Euler) p.conductances = models::Integration::EulerOrPulse;
+  return p;
+}
+
+}  // namespace
+
 Step presentation_steps(const ExpertConfig& config, Pass pass) {
   if (uses_mean_drive(config, pass)) return TimeGrid(config.query.dt_ms).steps(config.query.stimulus_ms);
   const TimeGrid time(config.dt_ms);
@@ -65,8 +79,11 @@ ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& mode
     drive_ = &partition_->add_population<models::RateSource>("input", config.inputs);
   else
     input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
-  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory, config.exc);
-  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory, config.inh);
+  const bool mean_drive = uses_mean_drive(config, pass);
+  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory,
+                                                              mean_drive ? on_query_step(config.exc) : config.exc);
+  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory,
+                                                      mean_drive ? on_query_step(config.inh) : config.inh);
   if (drive_)
     partition_->connect(*drive_, *exc_, "ge", models::ExpectedDrive{model.weights});
   else
@@ -136,13 +153,7 @@ std::span<const std::uint32_t> ExpertNetwork::present(const PlaceImage& image, b
 
 void ExpertNetwork::normalise_weights() { models::normalise_incoming(plastic().matrix(), config_.normalisation_total); }
 
-Eigen::MatrixXf ExpertNetwork::weights() const {
-  const SynapseMatrix& m = plastic().matrix();
-  Eigen::MatrixXf w(static_cast<Eigen::Index>(m.sources()), static_cast<Eigen::Index>(m.targets()));
-  const auto values = m.weights();
-  for (std::uint32_t k = 0; k < m.size(); ++k) w(m.source(k), m.target(k)) = values[k];
-  return w;
-}
+Eigen::MatrixXf ExpertNetwork::weights() const { return models::dense_weights(plastic().matrix()); }
 
 std::vector<float> ExpertNetwork::theta_mv() const {
   std::vector<float> theta(config_.excitatory);
