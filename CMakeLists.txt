@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(neuroshard VERSION 0.1.0 DESCRIPTION "Event-driven neuromorphic simulator" LANGUAGES CXX)
+project(neuroshard VERSION 0.1.0 DESCRIPTION "Spiking-network simulator with a place-recognition ensemble and a Loihi-style fixed-point layer" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

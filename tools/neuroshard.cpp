@@ -16,7 +16,7 @@
 #include "vpr_command.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"neuroshard: event-driven spiking-network simulator"};
+  CLI::App app{"neuroshard: spiking-network simulator"};
   app.require_subcommand(1);
   bool verbose = false;
   neuroshard::tools::add_vpr_command(app, verbose);
