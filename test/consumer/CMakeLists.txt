@@ -43,7 +43,7 @@ if(TARGET neuroshard)
   endif()
   add_test(NAME install_standalone_program
            COMMAND ${CMAKE_COMMAND} -DBUILD_TREE=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   -DOBJCOPY=${CMAKE_OBJCOPY} -DRUN_MAIN_JOB=${run_main_job}
+                   -DOBJCOPY=${CMAKE_OBJCOPY} -DRUN_MAIN_JOB=${run_main_job} -DSANITIZED=${NEUROSHARD_SANITIZE}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/standalone_program.cmake)
   set_tests_properties(install_standalone_program PROPERTIES LABELS install TIMEOUT 1200 PROCESSORS 2)
 endif()

@@ -1,10 +1,12 @@
-# cmake -DBUILD_TREE=... -DSOURCE_DIR=... [-DOBJCOPY=...] [-DRUN_MAIN_JOB=ON] -P standalone_program.cmake
+# cmake -DBUILD_TREE=... -DSOURCE_DIR=... [-DOBJCOPY=...] [-DRUN_MAIN_JOB=ON] [-DSANITIZED=ON]
+#       -P standalone_program.cmake
 # The installed neuroshard program stands alone. BUILD_TREE is installed into a fresh prefix in the
 # system's temporary folder, outside SOURCE_DIR and BUILD_TREE; then
 #   - the configurations, the embedded data and the hardware profiles must be under
 #     <prefix>/share/neuroshard, as files, not links into the source tree;
 #   - the installed program must hold no path into SOURCE_DIR (its build tree is inside it too),
-#     debug information aside: it cannot open what it cannot name;
+#     debug information aside: it cannot open what it cannot name (a SANITIZED build's own reports
+#     name the source files they point at: those names, and only those, are let through);
 #   - with RUN_MAIN_JOB, the README's first command, `neuroshard vpr run` with no option, runs from an
 #     empty folder to the end, reading the installed configurations and data (its log and its
 #     results.json name them, and nothing under SOURCE_DIR), and `hw compile` of the experts it
@@ -73,6 +75,9 @@ if(OBJCOPY)
 endif()
 string(REGEX REPLACE "([][+.*()^$?|\\\\])" "\\\\\\1" source_pattern "${SOURCE_DIR}")
 file(STRINGS "${inspected}" source_paths REGEX "${source_pattern}")
+if(SANITIZED)
+  list(FILTER source_paths EXCLUDE REGEX "^${source_pattern}/[^ ]*\\.(c|cc|cpp|h|hpp)$")
+endif()
 if(source_paths)
   list(JOIN source_paths "\n  " listed)
   message(FATAL_ERROR "the installed program holds paths into the source tree ${SOURCE_DIR}:\n  ${listed}")
