@@ -18,18 +18,83 @@ Partition::Partition(const PartitionConfig& config)
       max_delay_steps_(time_.steps(config.max_delay_ms, "max_delay_ms")),
       rng_(config.seed, {config.key}) {}
 
+Partition::Partition(const NetworkSpec& spec) : Partition(spec.partition) {
+  spec.validate();
+  for (const auto& population : spec.populations) add(population);
+  for (const auto& projection : spec.projections)
+    connect(population(projection.source), population(projection.target), projection.port, projection.wiring);
+  for (const auto& m : spec.monitors) monitor(m);
+}
+
+PopulationBase& Partition::add(const PopulationSpec& spec) {
+  for (auto& p : populations_)
+    if (p->name() == spec.name) fail_parameter("population name '{}' is used twice", spec.name);
+  auto population = spec.model.instantiate(spec.name, spec.size, time_.dt_ms());
+  for (const auto& [variable, values] : spec.values) {
+    if (values.size() != spec.size)
+      fail_parameter("population '{}': {} values of '{}', expected one per neuron ({})", spec.name, values.size(),
+                     variable, spec.size);
+    const std::size_t v = population->variable_index(variable);
+    for (std::size_t i = 0; i < values.size(); ++i) population->write(v, static_cast<Index>(i), values[i]);
+  }
+  population->require_history(static_cast<std::size_t>(max_delay_steps_) + 1);
+  auto& ref = *population;
+  populations_.push_back(std::move(population));
+  population_specs_.push_back(spec);
+  return ref;
+}
+
+ProjectionBase& Partition::connect(PopulationBase& source, PopulationBase& target, std::string_view port,
+                                   const Wiring& wiring) {
+  ProjectionSite site{source, target, port, time_, rng_};
+  auto projection = wiring.build(site);
+  auto& ref = *projection;
+  adopt(std::move(projection), wiring);
+  return ref;
+}
+
+std::size_t Partition::monitor(const MonitorSpec& m) {
+  const auto& target = population(m.population);
+  switch (m.kind) {
+    case MonitorKind::SpikeCounts: monitor_spike_counts(target); break;
+    case MonitorKind::FirstSpikes: monitor_first_spikes(target); break;
+    case MonitorKind::Spikes: monitor_spikes(target); break;
+    case MonitorKind::State: monitor_state(target, m.variable, m.neurons); break;
+  }
+  return monitors_.size() - 1;
+}
+
+Monitor& Partition::monitor(std::size_t index) const {
+  if (index >= monitors_.size()) fail_parameter("partition has {} monitors, no monitor {}", monitors_.size(), index);
+  return *monitors_[index];
+}
+
+NetworkSpec Partition::spec() const {
+  NetworkSpec spec{.partition = config_};
+  for (std::size_t p = 0; p < populations_.size(); ++p) {
+    PopulationSpec population = population_specs_[p];
+    for (const auto variable : population.model.learned()) {
+      const std::size_t v = populations_[p]->variable_index(variable);
+      std::vector<double> values(population.size);
+      for (std::size_t i = 0; i < values.size(); ++i) values[i] = populations_[p]->read(v, static_cast<Index>(i));
+      population.set_values(std::string(variable), std::move(values));
+    }
+    spec.populations.push_back(std::move(population));
+  }
+  for (std::size_t j = 0; j < projections_.size(); ++j) {
+    const auto& projection = *projections_[j];
+    spec.projections.push_back(ProjectionSpec{projection.source().name(), projection.target().name(),
+                                              projection.port(), wirings_[j].read_back(projection, time_)});
+  }
+  spec.monitors = monitor_specs_;
+  return spec;
+}
+
 bool Partition::owns(const PopulationBase& population) const {
   return std::any_of(populations_.begin(), populations_.end(), [&](auto& p) { return p.get() == &population; });
 }
 
-void Partition::adopt(std::unique_ptr<PopulationBase> population) {
-  for (auto& p : populations_)
-    if (p->name() == population->name()) fail_parameter("population name '{}' is used twice", population->name());
-  population->require_history(static_cast<std::size_t>(max_delay_steps_) + 1);
-  populations_.push_back(std::move(population));
-}
-
-void Partition::adopt(std::unique_ptr<ProjectionBase> projection) {
+void Partition::adopt(std::unique_ptr<ProjectionBase> projection, Wiring wiring) {
   if (!owns(projection->source()) || !owns(projection->target()))
     fail_parameter("projection {} -> {}: both populations must belong to this partition", projection->source().name(),
                    projection->target().name());
@@ -39,20 +104,22 @@ void Partition::adopt(std::unique_ptr<ProjectionBase> projection) {
                    projection->source().name(), projection->target().name(),
                    time_.ms(projection->max_delay_steps()), config_.max_delay_ms);
   projections_.push_back(std::move(projection));
+  wirings_.push_back(std::move(wiring));
 }
 
 SpikeCountMonitor& Partition::monitor_spike_counts(const PopulationBase& population) {
-  return adopt_monitor(std::make_unique<SpikeCountMonitor>(population));
+  return adopt_monitor(std::make_unique<SpikeCountMonitor>(population), MonitorSpec{MonitorKind::SpikeCounts, population.name()});
 }
 FirstSpikeMonitor& Partition::monitor_first_spikes(const PopulationBase& population) {
-  return adopt_monitor(std::make_unique<FirstSpikeMonitor>(population));
+  return adopt_monitor(std::make_unique<FirstSpikeMonitor>(population), MonitorSpec{MonitorKind::FirstSpikes, population.name()});
 }
 SpikeRasterMonitor& Partition::monitor_spikes(const PopulationBase& population) {
-  return adopt_monitor(std::make_unique<SpikeRasterMonitor>(population));
+  return adopt_monitor(std::make_unique<SpikeRasterMonitor>(population), MonitorSpec{MonitorKind::Spikes, population.name()});
 }
 StateTraceMonitor& Partition::monitor_state(const PopulationBase& population, std::string_view variable,
                                             std::vector<Index> neurons) {
-  return adopt_monitor(std::make_unique<StateTraceMonitor>(population, variable, std::move(neurons)));
+  MonitorSpec spec{MonitorKind::State, population.name(), std::string(variable), neurons};
+  return adopt_monitor(std::make_unique<StateTraceMonitor>(population, variable, std::move(neurons)), std::move(spec));
 }
 
 // step() and run_steps() set the thread's floating-point mode for the steps they run.

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "neuroshard/models/weight_matrix.hpp"
+
 namespace neuroshard::models {
 
 namespace detail {
@@ -101,6 +103,14 @@ SynapseMatrix Dense::matrix(const ProjectionSite& site) const {
       }
     return SynapseMatrix(site.source.size(), site.target.size(), synapses);
   });
+}
+
+Dense Dense::read_back(const SynapseMatrix& matrix, const TimeGrid& time) {
+  Dense dense{dense_weights(matrix)};
+  dense.delays_ms = Eigen::MatrixXf::Zero(dense.weights.rows(), dense.weights.cols());
+  for (std::uint32_t k = 0; k < matrix.size(); ++k)
+    dense.delays_ms(matrix.source(k), matrix.target(k)) = static_cast<float>(time.ms(matrix.delay(k)));
+  return dense;
 }
 
 SynapseMatrix Sparse::matrix(const ProjectionSite& site) const {

@@ -47,4 +47,12 @@ concept RelaxableModel =
       M::relax(state, constants, ctx, steps);
     };
 
+// Optionally, a model lets some variables be set per neuron (a spec's NeuronValues, for example a
+// trained theta): write(state, variable, neuron, value) returns false for a variable it does not
+// let be written.
+template <class M>
+concept WritableModel = NeuronModel<M> && requires(typename M::State& state, double value) {
+  { M::write(state, std::size_t{}, Index{}, value) } -> std::same_as<bool>;
+};
+
 }  // namespace neuroshard

@@ -1,6 +1,6 @@
 #pragma once
 // A partition is an isolated sub-network: its populations, projections, spike queues, random
-// stream and monitors. It advances on its own, so partitions can run on any thread (or process)
+// stream and monitors, built from a NetworkSpec or declared piece by piece. It advances on its own, so partitions can run on any thread (or process)
 // and give the same spikes. An ensemble expert is one partition.
 #include <concepts>
 #include <cstdint>
@@ -9,47 +9,21 @@
 #include <vector>
 
 #include "neuroshard/core/monitor.hpp"
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/core/population.hpp"
 #include "neuroshard/core/projection.hpp"
+#include "neuroshard/core/projection_site.hpp"
 #include "neuroshard/core/random.hpp"
 #include "neuroshard/core/time.hpp"
 
 namespace neuroshard {
 
-struct PartitionConfig {
-  double dt_ms = 0.1;
-  std::uint64_t seed = 0;
-  std::uint64_t key = 0;          // identifies the partition in the seed (for example an expert index)
-  double max_delay_ms = 25.0;     // length of the spike queues: the longest delay a projection may have
-  // Treat subnormal floats as zero while the partition advances (flush-to-zero, denormals-are-
-  // zero). Off: IEEE arithmetic throughout. On: faster where conductances decay through the
-  // subnormal range. A subnormal conductance's term in dv is far below half an ulp of a
-  // membrane potential of millivolt size, so for such models the spikes and weights are the
-  // same bits either way; only the subnormal tails of the decaying variables read as zero.
-  bool flush_subnormals = false;
-};
-
-// What a connectivity description (models/connectivity.hpp) needs to build its projection.
-struct ProjectionSite {
-  PopulationBase& source;
-  PopulationBase& target;
-  std::string_view port;
-  const TimeGrid& time;
-  RandomStream& rng;
-};
-
-// Refuses a site whose two populations differ in size, naming both, for connectivity that pairs
-// source i with target i (`pattern` names it in the message).
-void require_equal_sizes(std::string_view pattern, const ProjectionSite& site);
-
-template <class Spec, class... Rule>
-concept ConnectivitySpec = requires(const Spec& spec, const ProjectionSite& site, Rule&&... rule) {
-  { spec.build(site, std::forward<Rule>(rule)...) };
-};
-
 class Partition {
  public:
   explicit Partition(const PartitionConfig& config = {});
+  // The network `spec` describes: its populations (with their per-neuron values), projections
+  // and monitors, in the spec's order.
+  explicit Partition(const NetworkSpec& spec);
   Partition(const Partition&) = delete;
   Partition& operator=(const Partition&) = delete;
 
@@ -61,29 +35,42 @@ class Partition {
 
   template <NeuronModel M>
   Population<M>& add_population(std::string name, std::size_t size, const typename M::Parameters& parameters = {}) {
-    auto population = std::make_unique<Population<M>>(std::move(name), size, parameters, time_.dt_ms());
-    auto& ref = *population;
-    adopt(std::move(population));
-    return ref;
+    return static_cast<Population<M>&>(add(PopulationSpec{std::move(name), size, ModelSpec::of<M>(parameters)}));
   }
+  PopulationBase& add(const PopulationSpec& population);
 
   // Connects source to target's input `port` as described by `spec` (Dense, Sparse, OneToOne,
   // AllToAllButSelf, ...), optionally with a plasticity rule.
   template <class Spec, class... Rule>
     requires ConnectivitySpec<Spec, Rule...>
   auto& connect(PopulationBase& source, PopulationBase& target, std::string_view port, const Spec& spec, Rule&&... rule) {
+    Wiring wiring = Wiring::of(spec, std::decay_t<Rule>(rule)...);
     ProjectionSite site{source, target, port, time_, rng_};
     auto projection = spec.build(site, std::forward<Rule>(rule)...);
     auto& ref = *projection;
-    adopt(std::move(projection));
+    adopt(std::move(projection), std::move(wiring));
     return ref;
   }
+  ProjectionBase& connect(PopulationBase& source, PopulationBase& target, std::string_view port, const Wiring& wiring);
 
   SpikeCountMonitor& monitor_spike_counts(const PopulationBase& population);
   FirstSpikeMonitor& monitor_first_spikes(const PopulationBase& population);
   SpikeRasterMonitor& monitor_spikes(const PopulationBase& population);
   StateTraceMonitor& monitor_state(const PopulationBase& population, std::string_view variable,
                                    std::vector<Index> neurons);
+
+  std::size_t monitor(const MonitorSpec& monitor);  // returns its index
+  Monitor& monitor(std::size_t index) const;
+  template <class T>
+  T& monitor_as(std::size_t index) const {
+    auto* monitor = dynamic_cast<T*>(&this->monitor(index));
+    if (!monitor) fail_parameter("monitor {} is not of the kind asked for", index);
+    return *monitor;
+  }
+
+  // What this partition is now, as a spec: its populations with the current values of the
+  // variables their models learn, its projections with their current weights, its monitors.
+  NetworkSpec spec() const;
 
   void set_learning(bool on) { learning_ = on; }
   bool learning() const { return learning_; }
@@ -104,17 +91,25 @@ class Partition {
   static constexpr Step kQuietCheckSteps = 10;
 
   PopulationBase& population(std::string_view name) const;
+  // The population called `name`, which must be of model M (a ParameterError naming both otherwise).
+  template <NeuronModel M>
+  Population<M>& population_as(std::string_view name) const {
+    auto& found = population(name);
+    auto* typed = dynamic_cast<Population<M>*>(&found);
+    if (!typed) fail_parameter("population '{}' is of model '{}', not '{}'", name, found.model_name(), M::name);
+    return *typed;
+  }
   const std::vector<std::unique_ptr<PopulationBase>>& populations() const { return populations_; }
   const std::vector<std::unique_ptr<ProjectionBase>>& projections() const { return projections_; }
   std::uint64_t synaptic_events() const;
 
  private:
-  void adopt(std::unique_ptr<PopulationBase> population);
-  void adopt(std::unique_ptr<ProjectionBase> projection);
+  void adopt(std::unique_ptr<ProjectionBase> projection, Wiring wiring);
   template <class T>
-  T& adopt_monitor(std::unique_ptr<T> monitor) {
+  T& adopt_monitor(std::unique_ptr<T> monitor, MonitorSpec spec) {
     auto& ref = *monitor;
     monitors_.push_back(std::move(monitor));
+    monitor_specs_.push_back(std::move(spec));
     return ref;
   }
   bool owns(const PopulationBase& population) const;
@@ -133,6 +128,10 @@ class Partition {
   std::vector<std::unique_ptr<PopulationBase>> populations_;
   std::vector<std::unique_ptr<ProjectionBase>> projections_;
   std::vector<std::unique_ptr<Monitor>> monitors_;
+  // What each was built from, in the same order (spec()).
+  std::vector<PopulationSpec> population_specs_;
+  std::vector<Wiring> wirings_;
+  std::vector<MonitorSpec> monitor_specs_;
 };
 
 }  // namespace neuroshard

@@ -39,6 +39,8 @@ class PopulationBase {
   // Index of a monitorable variable and its value for one neuron.
   virtual std::size_t variable_index(std::string_view variable) const = 0;
   virtual double read(std::size_t variable, Index neuron) const = 0;
+  // Sets one neuron's value of a variable the model lets be written (WritableModel).
+  virtual void write(std::size_t variable, Index neuron, double value) = 0;
 
   std::span<const Index> spikes() const { return spikes_; }
   const SpikeHistory& history() const { return history_; }
@@ -114,6 +116,12 @@ class Population final : public PopulationBase {
     return find_name(M::variables, variable, "variable", M::name, name());
   }
   double read(std::size_t variable, Index neuron) const override { return M::read(state_, variable, neuron); }
+  void write(std::size_t variable, Index neuron, double value) override {
+    if constexpr (WritableModel<M>) {
+      if (M::write(state_, variable, neuron, value)) return;
+    }
+    fail_parameter("population '{}' ({}): variable '{}' cannot be written", name(), M::name, M::variables[variable]);
+  }
 
  private:
   Constants derive_named(const Parameters& parameters, double dt_ms) const {

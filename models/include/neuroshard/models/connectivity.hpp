@@ -32,6 +32,7 @@ auto make_matrix_projection(const ProjectionSite& site, SynapseMatrix matrix, Ru
 // Every source to every target. weights and delays_ms are (sources x targets); an empty
 // delays_ms means every synapse has delay_ms.
 struct Dense {
+  static constexpr std::string_view name = "dense";
   Eigen::MatrixXf weights;
   Eigen::MatrixXf delays_ms{};
   double delay_ms = 0;
@@ -41,10 +42,13 @@ struct Dense {
   auto build(const ProjectionSite& site, Rule&&... rule) const {
     return detail::make_matrix_projection(site, matrix(site), std::forward<Rule>(rule)...);
   }
+  // The weights and delays a matrix holds now (each pair of neurons has at most one synapse).
+  static Dense read_back(const SynapseMatrix& matrix, const TimeGrid& time);
 };
 
 // Compressed sparse rows: the targets of source s are targets[row_offsets[s] .. row_offsets[s+1]).
 struct Sparse {
+  static constexpr std::string_view name = "sparse";
   std::vector<std::uint32_t> row_offsets;
   std::vector<Index> targets;
   std::vector<float> weights;
@@ -60,6 +64,7 @@ struct Sparse {
 
 // Source i to target i, one weight for all.
 struct OneToOne {
+  static constexpr std::string_view name = "one_to_one";
   float weight;
   double delay_ms = 0;
   std::unique_ptr<ProjectionBase> build(const ProjectionSite& site) const;
@@ -67,6 +72,7 @@ struct OneToOne {
 
 // Source i to every target j != i, one weight for all (lateral inhibition).
 struct AllToAllButSelf {
+  static constexpr std::string_view name = "all_to_all_but_self";
   float weight;
   double delay_ms = 0;
   std::unique_ptr<ProjectionBase> build(const ProjectionSite& site) const;

@@ -23,6 +23,7 @@ struct LifCondAdaptive {
   static constexpr std::string_view name = "lif_cond_adaptive";
   static constexpr std::array<std::string_view, 2> ports{"ge", "gi"};
   static constexpr std::array<std::string_view, 5> variables{"v", "ge", "gi", "theta", "timer"};
+  static constexpr std::array<std::string_view, 1> learned{"theta"};
 
   struct Parameters {
     double e_rest_mv = -65, v_reset_mv = -65, v_thresh_mv = -52, theta_offset_mv = 20;
@@ -79,6 +80,11 @@ struct LifCondAdaptive {
       case 3: return s.theta(i);
       default: return s.since_spike[i];
     }
+  }
+  static bool write(State& s, std::size_t variable, Index i, double value) {
+    if (variable != 3) return false;
+    s.set_theta(i, value);
+    return true;
   }
 
  private:
