@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "neuroshard/core/partition.hpp"
+#include "neuroshard/ensemble/expert_spec.hpp"
 #include "neuroshard/hw/expert_builders.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/models/poisson_source.hpp"
@@ -40,7 +41,10 @@ const hw::ExpertForms& expert() {
     }
     const auto profile = hw::builtin_profile("loihi2");
     hw::ExpertForms f;
-    f.reference = hw::synthetic_expert(prototypes);
+    // The expert's shape (its spec with no weights yet), trained by synthetic prototypes.
+    const hw::ExpertNetwork shape = hw::expert_network(ensemble::expert_spec(
+        {}, {}, models::Dense{Eigen::MatrixXf::Zero(784, 400)}, {}, ensemble::ExpertDrive::Spikes, false));
+    f.reference = hw::synthetic_expert(shape, prototypes);
     f.current = hw::map_to_current(f.reference, profile);
     f.fixed = hw::quantise(f.current, profile);
     f.fixed_conductance = hw::quantise_conductance(f.reference, f.current, profile);

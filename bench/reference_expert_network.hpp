@@ -1,5 +1,6 @@
 #pragma once
 // The reference expert as benchmarks build it: real image rates, reference constants.
+#include <neuroshard/ensemble/expert_spec.hpp>
 #include <neuroshard/models/all.hpp>
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -46,6 +47,7 @@ struct ReferenceExpertOptions {
 struct ReferenceExpert {
   bool closed_form_rest;
   Partition partition;
+  ensemble::ExpertParts parts;
   Population<models::PoissonSource>& input;
   Population<models::LifCondAdaptive>& exc;
   Population<models::LifCond>& inh;
@@ -54,16 +56,15 @@ struct ReferenceExpert {
 
   explicit ReferenceExpert(const ReferenceExpertOptions& o = {})
       : closed_form_rest(o.closed_form_rest),
-        partition({.dt_ms = o.dt_ms, .seed = o.seed, .flush_subnormals = o.flush_subnormals}),
-        input(partition.add_population<models::PoissonSource>("input", 784)),
-        exc(partition.add_population<models::LifCondAdaptive>("exc", 400)),
-        inh(partition.add_population<models::LifCond>("inh", 400)),
-        plastic(partition.connect(input, exc, "ge", dense_input(o.seed, o.per_source_delays),
-                                  models::TraceStdp{o.stdp})),
-        counts(partition.monitor_spike_counts(exc)) {
-    partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
-    partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
-  }
+        partition(ensemble::expert_spec(ensemble::ExpertShape{.stdp = o.stdp},
+                                        {.dt_ms = o.dt_ms, .seed = o.seed, .flush_subnormals = o.flush_subnormals},
+                                        dense_input(o.seed, o.per_source_delays))),
+        parts(ensemble::expert_parts(partition)),
+        input(parts.input),
+        exc(parts.exc),
+        inh(parts.inh),
+        plastic(parts.plastic),
+        counts(parts.counts) {}
 
   static models::Dense dense_input(std::uint64_t seed, bool per_source_delays) {
     RandomStream rng(seed, {7});

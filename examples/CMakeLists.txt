@@ -1,2 +1,2 @@
 add_executable(reference_expert reference_expert.cpp)
-target_link_libraries(reference_expert PRIVATE neuroshard::models opencv_imgcodecs opencv_imgproc)
+target_link_libraries(reference_expert PRIVATE neuroshard::ensemble opencv_imgcodecs opencv_imgproc)

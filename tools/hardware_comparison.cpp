@@ -79,19 +79,7 @@ double agreement(const ensemble::Evaluation& a, const ensemble::Evaluation& b) {
 }  // namespace
 
 hw::ExpertNetwork hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
-  const ensemble::ExpertModel answering = ensemble::test_time_model(config, model);
-  hw::ExpertNetwork network;
-  network.name = fmt::format("expert-{:04d}", answering.block);
-  network.input_weights = answering.weights;
-  network.input_delays_ms = answering.delays_ms;
-  network.theta_mv = answering.theta_mv;
-  network.excitatory = config.exc;
-  network.inhibitory = config.inh;
-  network.excitatory_to_inhibitory = config.w_exc_to_inh;
-  network.inhibitory_to_excitatory = config.w_inh_to_exc;
-  network.dt_ms = config.dt_ms;
-  network.validate();
-  return network;
+  return hw::expert_network(ensemble::answering_spec(config, model), fmt::format("expert-{:04d}", model.block));
 }
 
 std::vector<ensemble::ExpertModel> load_expert_folder(const fs::path& folder, const ensemble::ExpertConfig& config) {

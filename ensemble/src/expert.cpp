@@ -58,42 +58,46 @@ Step presentation_steps(const ExpertConfig& config, Pass pass) {
   return time.steps(config.stimulus_ms) + time.steps(config.rest_ms);
 }
 
-ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass)
-    : config_(config),
-      stimulus_ms_(uses_mean_drive(config, pass) ? config.query.stimulus_ms : config.stimulus_ms),
-      rest_ms_(uses_mean_drive(config, pass) ? 0.0 : config.rest_ms),
-      partition_(std::make_unique<Partition>(
-          PartitionConfig{.dt_ms = uses_mean_drive(config, pass) ? config.query.dt_ms : config.dt_ms,
-                          .seed = model.seed,
-                          .key = model.block * 8 + static_cast<std::uint64_t>(pass),
-                          .max_delay_ms = config.max_delay_ms + 1.0,
-                          // The same spikes and weights, faster (PartitionConfig).
-                          .flush_subnormals = true})) {
+NetworkSpec expert_spec(const ExpertConfig& config, const ExpertModel& model, Pass pass) {
   if (model.weights.rows() != Eigen::Index(config.inputs) || model.weights.cols() != Eigen::Index(config.excitatory))
     fail_parameter("expert {}: weights are {}x{}, the configuration expects {}x{}", model.block, model.weights.rows(),
                    model.weights.cols(), config.inputs, config.excitatory);
   if (model.theta_mv.size() != config.excitatory)
     fail_parameter("expert {}: {} theta values, the configuration expects {}", model.block, model.theta_mv.size(),
                    config.excitatory);
-  if (uses_mean_drive(config, pass))  // the expected drive of the rates instead of their spikes
-    drive_ = &partition_->add_population<models::RateSource>("input", config.inputs);
-  else
-    input_ = &partition_->add_population<models::PoissonSource>("input", config.inputs);
   const bool mean_drive = uses_mean_drive(config, pass);
-  exc_ = &partition_->add_population<models::LifCondAdaptive>("exc", config.excitatory,
-                                                              mean_drive ? on_query_step(config.exc) : config.exc);
-  inh_ = &partition_->add_population<models::LifCond>("inh", config.excitatory,
-                                                      mean_drive ? on_query_step(config.inh) : config.inh);
-  if (drive_)
-    partition_->connect(*drive_, *exc_, "ge", models::ExpectedDrive{model.weights});
-  else
-    plastic_ = &partition_->connect(*input_, *exc_, "ge", models::Dense{model.weights, model.delays_ms},
-                                    models::TraceStdp{config.stdp});
-  partition_->connect(*exc_, *inh_, "ge", models::OneToOne{config.w_exc_to_inh});
-  partition_->connect(*inh_, *exc_, "gi", models::AllToAllButSelf{config.w_inh_to_exc});
-  counts_ = &partition_->monitor_spike_counts(*exc_);
-  first_spikes_ = &partition_->monitor_first_spikes(*exc_);
-  for (Index j = 0; j < config.excitatory; ++j) exc_->state().set_theta(j, model.theta_mv[j]);
+  ExpertShape shape = config.shape();
+  if (mean_drive) {
+    shape.exc = on_query_step(shape.exc);
+    shape.inh = on_query_step(shape.inh);
+  }
+  const PartitionConfig partition{.dt_ms = mean_drive ? config.query.dt_ms : config.dt_ms,
+                                  .seed = model.seed,
+                                  .key = model.block * 8 + static_cast<std::uint64_t>(pass),
+                                  .max_delay_ms = config.max_delay_ms + 1.0,
+                                  // The same spikes and weights, faster (PartitionConfig).
+                                  .flush_subnormals = true};
+  // Record and query passes never learn, but their input synapses keep the rule (learning off):
+  // the spikes and the events counted are those of the plastic projection.
+  return ensemble::expert_spec(shape, partition, models::Dense{model.weights, model.delays_ms}, model.theta_mv,
+                               mean_drive ? ExpertDrive::ExpectedDrive : ExpertDrive::Spikes, !mean_drive);
+}
+
+ExpertNetwork::ExpertNetwork(const ExpertConfig& config, const ExpertModel& model, Pass pass)
+    : config_(config),
+      stimulus_ms_(uses_mean_drive(config, pass) ? config.query.stimulus_ms : config.stimulus_ms),
+      rest_ms_(uses_mean_drive(config, pass) ? 0.0 : config.rest_ms),
+      partition_(std::make_unique<Partition>(expert_spec(config, model, pass))) {
+  if (uses_mean_drive(config, pass)) {  // the expected drive of the rates instead of their spikes
+    drive_ = &partition_->population_as<models::RateSource>("input");
+  } else {
+    input_ = &partition_->population_as<models::PoissonSource>("input");
+    plastic_ = &expert_parts(*partition_).plastic;
+  }
+  exc_ = &partition_->population_as<models::LifCondAdaptive>("exc");
+  inh_ = &partition_->population_as<models::LifCond>("inh");
+  counts_ = &partition_->monitor_as<SpikeCountMonitor>(kExpertCountMonitor);
+  first_spikes_ = &partition_->monitor_as<FirstSpikeMonitor>(kExpertFirstSpikeMonitor);
   rates_.resize(config.inputs);
   constexpr std::size_t kPixels = std::size_t(kPlaceSide) * kPlaceSide;
   if (config.input_gain_rule != InputGain::None && config.input_gain.size() != kPixels)

@@ -7,6 +7,15 @@
 
 namespace neuroshard::ensemble {
 
+NetworkSpec answering_spec(const ExpertConfig& config, const ExpertModel& model) {
+  const ExpertModel answering = test_time_model(config, model);
+  return expert_spec(config.shape(),
+                     {.dt_ms = config.dt_ms, .seed = answering.seed, .key = answering.block * 8 + std::uint64_t(Pass::Query),
+                      .max_delay_ms = config.max_delay_ms + 1.0, .flush_subnormals = true},
+                     models::Dense{answering.weights, answering.delays_ms}, answering.theta_mv, ExpertDrive::Spikes,
+                     false);
+}
+
 ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model) {
   ExpertModel result = model;
   if (config.renormalise_after_training)

@@ -24,6 +24,7 @@ def test_reference_expert_same_counts_as_cpp(image):
     program = require(REFERENCE_EXPERT, "the C++ example reference_expert")
     cpp = subprocess.run([str(program), str(image)], check=True, capture_output=True, text=True).stdout
     python = run_python("reference_expert.py", image)
+    cpp = cpp[cpp.index("excitatory spikes"):]  # the C++ program prints its network's spec first
     assert python == cpp
     assert "neuron " in python, "the expert fired"
 

@@ -11,6 +11,8 @@
 #include "neuroshard/core/random.hpp"
 #include "neuroshard/hw/compile.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -29,7 +31,7 @@ std::vector<ExpertNetwork> experts(std::size_t count) {
     }
     SyntheticExpertOptions o;
     o.seed = 100 + e;
-    out.push_back(synthetic_expert(prototypes, o));
+    out.push_back(synthetic_expert(test_support::hw_expert_shape(), prototypes, o));
     out.back().name = "expert" + std::to_string(e);
   }
   return out;
@@ -138,7 +140,7 @@ TEST(Compile, NordlandExpertEnergyPerQuery) {
       mean_rate += v / 4.0 / (784.0 * 10);
     }
   }
-  const ExpertNetwork expert = synthetic_expert(prototypes);
+  const ExpertNetwork expert = synthetic_expert(test_support::hw_expert_shape(), prototypes);
   CompileOptions options;
   options.mapping.mean_input_rate_hz = mean_rate;
   HardwareReport report = compile(std::span<const ExpertNetwork>(&expert, 1), builtin_profile("loihi1"), options);

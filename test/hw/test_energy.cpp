@@ -14,6 +14,8 @@
 #include "neuroshard/hw/presentation.hpp"
 #include "neuroshard/models/spike_list_source.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -132,7 +134,7 @@ void expect_counts_match_engine_events(Backend backend, std::uint64_t updates_pe
   SyntheticExpertOptions o;
   o.excitatory = 12;
   o.weight_sum = 8.0;
-  ExpertNetwork e = synthetic_expert(prototypes, o);
+  ExpertNetwork e = synthetic_expert(test_support::hw_expert_shape(), prototypes, o);
   const ResourceProfile p = builtin_profile("loihi2");
   ExpertForms forms{e, map_to_current(e, p), {}, {}};
   forms.fixed = quantise(forms.current, p);

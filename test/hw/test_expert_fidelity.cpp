@@ -15,6 +15,8 @@
 #include "neuroshard/hw/fidelity.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -55,7 +57,7 @@ Measured measure(const std::string& profile_name, std::size_t queries) {
   for (const auto& r : rates)
     for (float v : r) mean_rate += v / double(r.size() * rates.size());
   // The whole compiler: mapping, allocation, then quantisation with each neuron's core known.
-  const ExpertNetwork expert = synthetic_expert(prototypes);
+  const ExpertNetwork expert = synthetic_expert(test_support::hw_expert_shape(), prototypes);
   CompileOptions options;
   options.mapping.mean_input_rate_hz = mean_rate;
   const HardwareReport report = compile(std::span<const ExpertNetwork>(&expert, 1), builtin_profile(profile_name), options);

@@ -20,6 +20,8 @@
 #include "neuroshard/models/lif_cond_adaptive.hpp"
 #include "neuroshard/models/spike_list_source.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using neuroshard::hw::FixedConductanceCompartment;
 using Spike = models::SpikeListSource::Spike;
@@ -275,7 +277,7 @@ TEST(FixedConductance, ExpertAgreesWithTheFloatConductanceModel) {
   o.excitatory = 12;
   o.weight_sum = 16.0;
   o.max_delay_ms = 5.0;
-  hw::ExpertNetwork e = hw::synthetic_expert(prototypes, o);
+  hw::ExpertNetwork e = hw::synthetic_expert(test_support::hw_expert_shape(), prototypes, o);
   for (float& w : e.input_weights.reshaped()) w = std::round(w * 128.f) / 128.f;  // exact in 8 bits
   e.excitatory_to_inhibitory = 10.375f;                                            // 166 << 9 / 2^13
   const hw::ResourceProfile profile = hw::builtin_profile("loihi2");

@@ -9,6 +9,8 @@
 
 #include "neuroshard/hw/current_mapping.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -16,7 +18,7 @@ namespace {
 
 // 3 inputs, 2 excitatory neurons with theta 20 and 30 mV; the longest delay is 9.99 ms.
 ExpertNetwork small_expert() {
-  ExpertNetwork e;
+  ExpertNetwork e = test_support::hw_expert_shape();
   e.name = "small";
   e.input_weights.resize(3, 2);
   e.input_weights << 0.5f, 1.0f, 0.25f, 0.0f, 0.1f, 0.75f;

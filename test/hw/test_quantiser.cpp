@@ -8,6 +8,8 @@
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/hw/threshold_clustering.hpp"
 
+#include "../support/hw_expert_shape.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -216,7 +218,7 @@ TEST(ThresholdClustering, OptimalOneDimensionalLevels) {
 // inh -> exc 17 x 2^13 = 139,264 = 136 << (6 + 4) exactly; 0.2 ms hardware step, 2 substeps,
 // refractory 25 and 10 steps, hold-off 250 steps; thresholds -72 + theta mV.
 TEST(ConductanceQuantiser, ReferenceConstantsByHand) {
-  ExpertNetwork e;
+  ExpertNetwork e = test_support::hw_expert_shape();
   e.input_weights = Eigen::MatrixXf::Constant(4, 3, 0.25f);
   e.input_weights(0, 0) = 1.0f;
   e.input_delays_ms = Eigen::MatrixXf::Constant(4, 3, 9.8f);
@@ -261,7 +263,7 @@ TEST(ConductanceQuantiser, ReferenceConstantsByHand) {
 }
 
 TEST(ConductanceQuantiser, NeedsProgrammableNeurons) {
-  ExpertNetwork e;
+  ExpertNetwork e = test_support::hw_expert_shape();
   e.input_weights = Eigen::MatrixXf::Constant(2, 2, 0.5f);
   e.input_delays_ms = Eigen::MatrixXf::Zero(2, 2);
   e.theta_mv = {20.0f, 20.0f};

@@ -1,5 +1,5 @@
 #pragma once
-// A small expert of the reference's shape, for tests that compare two runs of one network bit for
+// A small expert (ensemble::expert_spec), for tests that compare two runs of one network bit for
 // bit: 64 Poisson inputs -> 16 adaptive conductance LIF neurons <-> 16 LIF neurons (one to one
 // excitation, lateral inhibition), trace STDP on the input projection.
 #include <Eigen/Core>
@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "neuroshard/ensemble/expert_spec.hpp"
 #include "neuroshard/models/all.hpp"
 
 namespace neuroshard::test_support {
@@ -29,6 +30,7 @@ struct SmallExpert {
   static constexpr Index kInputs = 64, kNeurons = 16;
 
   Partition partition;
+  ensemble::ExpertParts parts;
   Population<models::PoissonSource>& input;
   Population<models::LifCondAdaptive>& exc;
   Population<models::LifCond>& inh;
@@ -37,14 +39,13 @@ struct SmallExpert {
   // The partition's max_delay_ms must hold the input delays (4 ms does).
   SmallExpert(const PartitionConfig& config, const models::Dense& input_synapses,
               const models::TraceStdp::Parameters& stdp = {})
-      : partition(config),
-        input(partition.add_population<models::PoissonSource>("input", kInputs)),
-        exc(partition.add_population<models::LifCondAdaptive>("exc", kNeurons)),
-        inh(partition.add_population<models::LifCond>("inh", kNeurons)),
-        plastic(partition.connect(input, exc, "ge", input_synapses, models::TraceStdp{stdp})) {
-    partition.connect(exc, inh, "ge", models::OneToOne{10.4f});
-    partition.connect(inh, exc, "gi", models::AllToAllButSelf{17.0f});
-  }
+      : partition(ensemble::expert_spec({.inputs = kInputs, .excitatory = kNeurons, .stdp = stdp}, config,
+                                        input_synapses)),
+        parts(ensemble::expert_parts(partition)),
+        input(parts.input),
+        exc(parts.exc),
+        inh(parts.inh),
+        plastic(parts.plastic) {}
 };
 
 // Presentations that switch learning while spikes are in flight, for tests that compare two

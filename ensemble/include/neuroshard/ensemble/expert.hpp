@@ -44,6 +44,10 @@ Step presentation_steps(const ExpertConfig& config, Pass pass);
 // Whether a pass presents its images through the expected input drive (the mean-drive query mode).
 bool uses_mean_drive(const ExpertConfig& config, Pass pass);
 
+// The spec of a trained (or initial) expert for one pass: its partition's step and random-stream
+// key, its drive, and learning possible in the training pass alone.
+NetworkSpec expert_spec(const ExpertConfig& config, const ExpertModel& model, Pass pass);
+
 class ExpertNetwork {
  public:
   // A fresh network (initial membrane state) with the model's weights and theta. Training is

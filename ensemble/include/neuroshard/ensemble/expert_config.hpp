@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "neuroshard/ensemble/expert_spec.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
 #include "neuroshard/models/lif_cond.hpp"
 #include "neuroshard/models/lif_cond_adaptive.hpp"
@@ -95,8 +96,8 @@ struct ExpertConfig {
   models::LifCondAdaptive::Parameters exc{};
   models::LifCond::Parameters inh{};
   models::TraceStdp::Parameters stdp{};
-  float w_exc_to_inh = 10.4f;
-  float w_inh_to_exc = 17.0f;
+  float w_exc_to_inh = ExpertShape{}.w_exc_to_inh;
+  float w_inh_to_exc = ExpertShape{}.w_inh_to_exc;
   double initial_weight_scale = 0.3;  // w0 = scale * (U[0,1) + 0.01)
   double max_delay_ms = 10.0;         // input delays U[0, max)
   InputDelays input_delays = InputDelays::PerSynapse;
@@ -126,6 +127,9 @@ struct ExpertConfig {
   WeightsAtTest weights_at_test = WeightsAtTest::Learned;
   double theta_test_mv = 0;  // the one theta of ThetaAtTest::Uniform
   QuerySchedule query{};
+
+  // The network's part of the configuration (expert_spec).
+  ExpertShape shape() const { return {inputs, excitatory, exc, inh, stdp, w_exc_to_inh, w_inh_to_exc}; }
 
   // Stable hashes (FNV-1a over a canonical text form): of what shapes training (stored in every
   // trained expert), and of everything (stored with recorded spike counts).

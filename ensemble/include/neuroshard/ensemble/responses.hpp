@@ -32,4 +32,9 @@ Responses respond(const ExpertConfig& config, const ExpertModel& model, std::spa
 // The model as it answers queries under the configuration's test-time variant (theta_at_test).
 ExpertModel test_time_model(const ExpertConfig& config, const ExpertModel& model);
 
+// The trained expert as it answers, for other simulators and chips (hw/, NIR files): its spec with
+// the test-time variant applied, input spikes through the delayed synapses, learning frozen for
+// good, at the training step.
+NetworkSpec answering_spec(const ExpertConfig& config, const ExpertModel& model);
+
 }  // namespace neuroshard::ensemble

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/models/lif_cond.hpp"
 #include "neuroshard/models/lif_cond_adaptive.hpp"
 
@@ -22,8 +23,8 @@ struct ExpertNetwork {
   std::vector<float> theta_mv;      // one per excitatory neuron
   models::LifCondAdaptive::Parameters excitatory{};
   models::LifCond::Parameters inhibitory{};
-  float excitatory_to_inhibitory = 10.4f;   // added to the inhibitory neuron's g_e
-  float inhibitory_to_excitatory = 17.0f;   // added to every other excitatory neuron's g_i
+  float excitatory_to_inhibitory = 0;  // added to the inhibitory neuron's g_e
+  float inhibitory_to_excitatory = 0;  // added to every other excitatory neuron's g_i
   double dt_ms = 0.1;                       // the step of the reference (float) model
 
   std::size_t inputs() const { return static_cast<std::size_t>(input_weights.rows()); }
@@ -31,6 +32,13 @@ struct ExpertNetwork {
   // Throws ParameterError naming the field (and the expert) when the description is inconsistent.
   void validate() const;
 };
+
+// Reads an expert from its spec (ensemble::expert_spec, learning frozen or not): the population
+// of models::LifCondAdaptive is the excitatory one, of models::LifCond the inhibitory one; the dense
+// projection into the excitatory "ge", the one-to-one excitatory -> inhibitory and the
+// all-but-self inhibitory -> excitatory projections give the weights. A spec of another shape is
+// refused, naming what is missing.
+ExpertNetwork expert_network(const NetworkSpec& spec, std::string name = "expert");
 
 // A stand-in for a trained expert, until trained experts exist: every excitatory neuron's input
 // weights follow one of the given prototype patterns (for example images of the places the
@@ -46,6 +54,9 @@ struct SyntheticExpertOptions {
   double theta_min_mv = 20.0, theta_max_mv = 35.0;
   std::uint64_t seed = 1;
 };
-ExpertNetwork synthetic_expert(std::span<const std::vector<float>> prototypes, const SyntheticExpertOptions& options = {});
+// The neuron parameters, the couplings and the step are those of `shape` (a trained expert, or
+// the reference's: hw_expert_shape in the tests); its weights, delays and theta are replaced.
+ExpertNetwork synthetic_expert(const ExpertNetwork& shape, std::span<const std::vector<float>> prototypes,
+                               const SyntheticExpertOptions& options = {});
 
 }  // namespace neuroshard::hw
