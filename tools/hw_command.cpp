@@ -36,6 +36,7 @@ struct HwOptions : CommonOptions {
   std::size_t energy_queries = 100;
   bool with_current = false;
   bool noise_floor = false;
+  bool mapped_current = true;
 };
 
 // A built-in profile by name, or a profile file.
@@ -91,6 +92,9 @@ void run_compare(const HwOptions& options) {
                         "needs a count rule ('mean-count', 'inverse-activity' or 'per-expert-normalised')",
                         config.file.empty() ? "the built-in configuration" : config.file.string());
   const hw::ResourceProfile profile = resolve_profile(options.profile);
+  if (!options.mapped_current && !profile.neurons.programmable_neurons)
+    fail_parameter("hw compare: --no-mapped-current leaves profile '{}' no fixed-point form: it has no programmable "
+                   "neurons to run the conductance program on", profile.name);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / config.protocol : fs::path(options.out);
   // What an earlier run wrote would pass for this run's results if this one fails or is interrupted.
   ensemble::remove_report(out, "_fixed");
@@ -102,7 +106,7 @@ void run_compare(const HwOptions& options) {
   ComparisonOptions comparison_options;
   comparison_options.backends = {hw::Backend::FloatConductance};
   if (options.with_current) comparison_options.backends.push_back(hw::Backend::FloatCurrent);
-  comparison_options.backends.push_back(hw::Backend::FixedCurrent);
+  if (options.mapped_current) comparison_options.backends.push_back(hw::Backend::FixedCurrent);
   if (profile.neurons.programmable_neurons) {
     // Programmable neurons run the conductance equations themselves: no mapping, the faithful form.
     comparison_options.backends.push_back(hw::Backend::FixedConductance);
@@ -191,6 +195,9 @@ void add_hw_command(CLI::App& app, bool& verbose) {
                     "Also the float current-based model: the mapping's effect apart from quantisation's");
   compare->add_flag("--noise-floor", options->noise_floor,
                     "Also the float model on a second draw of the input spikes: the agreement to read the others against");
+  compare->add_flag("!--no-mapped-current", options->mapped_current,
+                    "On a profile with programmable neurons, only the conductance program: leave out the mapped "
+                    "current-based form");
   add_hardware_options(compare, *options);
   compare->callback([options] { run_compare(*options); });
 }

@@ -179,6 +179,35 @@ TEST_F(HwCommand, ProgrammableNeuronsAddTheConductanceProgramAndPriceIt) {
   EXPECT_EQ(report.at("experts")[0].at("conductance_quantisation").at("populations")[0].at("substeps"), 2);
 }
 
+TEST_F(HwCommand, TheConductanceProgramAloneLeavesOutTheMappedForm) {
+  ASSERT_EQ(compared_.exit_code, 0) << compared_.err;
+  const fs::path folder = suite_ / "loihi2-program";
+  fs::remove_all(folder);
+  fs::copy(out(), folder, fs::copy_options::recursive);
+  const fs::path kept = folder / "counts" / "hw-fixed_current-0001.nsc";  // Loihi 1's, copied with the run
+  ASSERT_TRUE(fs::exists(kept));
+  const auto kept_time = fs::last_write_time(kept);
+  std::vector<std::string> arguments = compare_arguments(folder, "2");
+  arguments.insert(arguments.end(), {"--profile", "loihi2", "--no-mapped-current"});
+  const Finished f = run_program(arguments, suite_ / "logs-loihi2-program");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto results = ensemble::check_results_file(folder / "results_fixed.json");
+  std::vector<std::string> methods;
+  for (const auto& entry : results.at("results")) methods.push_back(entry.at("method"));
+  EXPECT_EQ(methods, (std::vector<std::string>{"ensemble-snn-float-conductance", "ensemble-snn-float-current",
+                                               "ensemble-snn-fixed-conductance"}));
+  EXPECT_EQ(fs::last_write_time(kept), kept_time) << "no fixed current answers were computed for Loihi 2";
+
+  std::vector<std::string> loihi1 = compare_arguments(suite_ / "never-program", "2");
+  loihi1.push_back("--no-mapped-current");
+  const Finished refused = run_program(loihi1, suite_ / "logs-loihi1-program");
+  EXPECT_EQ(refused.exit_code, 1);
+  ASSERT_EQ(refused.message_lines().size(), 1u) << refused.err;
+  EXPECT_NE(refused.message_lines()[0].find("--no-mapped-current leaves profile 'loihi1' no fixed-point form"),
+            std::string::npos)
+      << refused.err;
+}
+
 // The profile of the suite's run as a file, with one change.
 fs::path profile_file(const fs::path& run, const fs::path& file, const std::string& section, const std::string& field,
                       const json& value) {
