@@ -40,6 +40,7 @@ PopulationBase& Partition::add(const PopulationSpec& spec) {
   population->require_history(static_cast<std::size_t>(max_delay_steps_) + 1);
   auto& ref = *population;
   populations_.push_back(std::move(population));
+  outgoing_.emplace_back();
   population_specs_.push_back(spec);
   return ref;
 }
@@ -103,6 +104,8 @@ void Partition::adopt(std::unique_ptr<ProjectionBase> projection, Wiring wiring)
     fail_parameter("projection {} -> {}: delay of {:g} ms exceeds the spike queue length max_delay_ms = {} ms",
                    projection->source().name(), projection->target().name(),
                    time_.ms(projection->max_delay_steps()), config_.max_delay_ms);
+  for (std::size_t p = 0; p < populations_.size(); ++p)
+    if (populations_[p].get() == &projection->source()) outgoing_[p].push_back(projection.get());
   projections_.push_back(std::move(projection));
   wirings_.push_back(std::move(wiring));
 }
@@ -184,6 +187,7 @@ void Partition::relax(Step steps) {
 // zero-delay spikes of this very step), post-synaptic effects, reset, then monitors.
 void Partition::advance() {
   const StepContext ctx{now_, time_.dt_ms(), learning_, &rng_};
+  if (config_.schedule == Schedule::ByPopulation) return advance_by_population(ctx);
   for (auto& p : populations_) p->integrate(ctx);
   for (auto& p : populations_) {
     p->threshold(ctx);
@@ -191,6 +195,22 @@ void Partition::advance() {
     if (!p->spikes().empty()) last_spike_ = now_;
   }
   for (auto& j : projections_) j->deliver_pre(ctx);
+  for (auto& j : projections_) j->deliver_post(ctx);
+  for (auto& p : populations_) p->reset(ctx);
+  for (auto& m : monitors_) m->record(ctx);
+  ++now_;
+}
+
+// The same phases, with each population's pre-synaptic deliveries right after its threshold.
+void Partition::advance_by_population(const StepContext& ctx) {
+  for (std::size_t p = 0; p < populations_.size(); ++p) {
+    auto& population = *populations_[p];
+    population.integrate(ctx);
+    population.threshold(ctx);
+    population.store_spikes(now_);
+    if (!population.spikes().empty()) last_spike_ = now_;
+    for (auto* j : outgoing_[p]) j->deliver_pre(ctx);
+  }
   for (auto& j : projections_) j->deliver_post(ctx);
   for (auto& p : populations_) p->reset(ctx);
   for (auto& m : monitors_) m->record(ctx);

@@ -14,6 +14,18 @@
 
 namespace neuroshard {
 
+// The order of the phases within a step.
+enum class Schedule {
+  // Every population integrates, then every one thresholds, then every projection delivers: a
+  // zero-delay projection's spikes take effect in the next step (the reference order).
+  ByPhase,
+  // Population by population in the spec's order, each integrates, thresholds and delivers its
+  // outgoing projections before the next integrates: a zero-delay projection into a later
+  // population takes effect in the same step, one into itself or an earlier one in the next
+  // (a feed-forward network listed in topological order, as NIR graphs run).
+  ByPopulation,
+};
+
 struct PartitionConfig {
   double dt_ms = 0.1;
   std::uint64_t seed = 0;
@@ -25,6 +37,7 @@ struct PartitionConfig {
   // membrane potential of millivolt size, so for such models the spikes and weights are the
   // same bits either way; only the subnormal tails of the decaying variables read as zero.
   bool flush_subnormals = false;
+  Schedule schedule = Schedule::ByPhase;
 };
 
 // Values of one of a model's variables, one per neuron, written once the population is built

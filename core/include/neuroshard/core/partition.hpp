@@ -114,6 +114,7 @@ class Partition {
   }
   bool owns(const PopulationBase& population) const;
   void advance();  // one step, in the floating-point mode step() and run_steps() have set
+  void advance_by_population(const StepContext& ctx);  // Schedule::ByPopulation
   bool quiet_for(Step steps) const;
   void relax(Step steps);
   void settle();
@@ -128,6 +129,7 @@ class Partition {
   std::vector<std::unique_ptr<PopulationBase>> populations_;
   std::vector<std::unique_ptr<ProjectionBase>> projections_;
   std::vector<std::unique_ptr<Monitor>> monitors_;
+  std::vector<std::vector<ProjectionBase*>> outgoing_;  // per population, its projections (ByPopulation)
   // What each was built from, in the same order (spec()).
   std::vector<PopulationSpec> population_specs_;
   std::vector<Wiring> wirings_;

@@ -7,6 +7,7 @@
 #include "neuroshard/models/lif_cond.hpp"
 #include "neuroshard/models/lif_cond_adaptive.hpp"
 #include "neuroshard/models/lif_curr.hpp"
+#include "neuroshard/models/nir_neurons.hpp"
 #include "neuroshard/models/poisson_source.hpp"
 #include "neuroshard/models/spike_list_source.hpp"
 #include "neuroshard/models/trace_stdp.hpp"
