@@ -1,5 +1,5 @@
 // The neuroshard command-line program: `neuroshard vpr ...` (place recognition) and, where built,
-// `neuroshard hw ...` (hardware mapping). Argument parsing and output only; the work is in the
+// `neuroshard hw ...` (hardware mapping) and `neuroshard nir ...` (NIR graph files). Argument parsing and output only; the work is in the
 // libraries.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -12,6 +12,7 @@
 #include "neuroshard/core/error.hpp"
 #include "hw_command.hpp"
 #include "interrupt.hpp"
+#include "nir_command.hpp"
 #include "one_line.hpp"
 #include "vpr_command.hpp"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   neuroshard::tools::add_vpr_command(app, verbose);
   neuroshard::tools::add_hw_command(app, verbose);
+  neuroshard::tools::add_nir_command(app, verbose);
   app.parse_complete_callback([&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
   // Log lines go to stderr with the errors; stdout carries only the results.
   spdlog::set_default_logger(spdlog::stderr_color_mt("neuroshard"));

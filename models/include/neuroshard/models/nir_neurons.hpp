@@ -8,6 +8,7 @@
 // into the port "u" plus the bias; the same step's u acts on v (LIF, IF, LI) or on I, and I of the
 // step's start on v (CubaLIF), exactly as NIR's own numpy reference does.
 // NirReadout is a graph's Output node: each step it holds the input it was given.
+// NirConstantSource fires every step: an Affine bias that starts late is a projection from one.
 #include <array>
 #include <utility>
 #include <span>
@@ -160,7 +161,29 @@ struct NirReadout {
   static double read(const State& s, std::size_t, Index i) { return s.u[i]; }
 };
 
+// Every neuron fires at every step: the source of an Affine node's bias that reaches its target
+// late (through a Delay or an edge that closes a cycle), from the step it arrives on.
+struct NirConstantSource {
+  static constexpr std::string_view name = "nir_constant_source";
+  static constexpr std::array<std::string_view, 0> ports{};
+  static constexpr std::array<std::string_view, 0> variables{};
+  struct Parameters {};
+  struct Constants {};
+  struct State {
+    std::size_t size = 0;
+  };
+  static Constants derive(const Parameters&, double) { return {}; }
+  static State initial_state(const Parameters&, std::size_t n) { return {n}; }
+  static void integrate(State&, const Constants&, const StepContext&) {}
+  static void threshold(State& s, const Constants&, const StepContext&, std::vector<Index>& spikes) {
+    for (std::size_t k = 0; k < s.size; ++k) spikes.push_back(static_cast<Index>(k));
+  }
+  static void reset(State&, const Constants&, const StepContext&, std::span<const Index>) {}
+  static float* port(State&, std::size_t) { return nullptr; }
+  static double read(const State&, std::size_t, Index) { return 0.0; }
+};
+
 static_assert(NeuronModel<NirLif> && NeuronModel<NirIf> && NeuronModel<NirCubaLif> && NeuronModel<NirLi> &&
-              NeuronModel<NirReadout>);
+              NeuronModel<NirReadout> && NeuronModel<NirConstantSource>);
 
 }  // namespace neuroshard::models

@@ -1,0 +1,35 @@
+#pragma once
+// A trained expert, learning frozen, as a NIR graph: its current-based form (hw::CurrentExpert,
+// what the hardware layer maps the conductance model to) written with NIR's CubaLIF, whose
+// forward-Euler step at the expert's hardware step dt is CurrentCompartment's:
+//   input -> [Delay, one per input] -> Linear (input weights) -> exc (CubaLIF)
+//   exc -> Linear (one to one) -> inh (CubaLIF) -> Linear (all but self) -> exc;  exc -> output
+// With tau_syn = dt / du, tau_mem = dt / dv, w_in = 1 / du, R = 1 / dv, v_leak = bias / dv and
+// weights in mV per step, NIR's I is the compartment's u, and
+//   I <- I (1 - du) + a,  v <- v (1 - dv) + bias + I (the I of the step's start), spike if v > threshold
+// is the compartment's update. What cannot be written (docs/nir.md): the refractory hold, the
+// minimum interval between spikes, the floor v_min, initial values other than 0, per-synapse
+// delays (refused unless dropped), and the one step more that the inhibition takes, NIR running
+// the edge that closes the exc -> inh -> exc cycle one step late.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "neuroshard/core/network_spec.hpp"
+#include "neuroshard/hw/current_mapping.hpp"
+#include "neuroshard/nir/export.hpp"
+
+namespace neuroshard::nir {
+
+struct ExpertExport {
+  NetworkSpec spec;                // NIR models, in ms (Schedule::ByPopulation)
+  std::vector<std::string> lost;   // what the graph does not keep, one sentence each
+};
+
+ExpertExport current_expert_spec(const hw::CurrentExpert& expert);
+// Writes the graph; returns what it does not keep. Per-synapse input delays are a NirError unless
+// options.drop_delays.
+std::vector<std::string> write_expert_nir(const hw::CurrentExpert& expert, const std::filesystem::path& file,
+                                          const ExportOptions& options = {});
+
+}  // namespace neuroshard::nir
