@@ -27,7 +27,7 @@ function(neuroshard_test name)
   endif()
 endfunction()
 
-foreach(dir core models ensemble hw tools)
+foreach(dir core models ensemble hw nir tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "neuroshard/models/connectivity.hpp"
 #include "neuroshard/models/nir_neurons.hpp"
 #include "neuroshard/models/spike_list_source.hpp"
@@ -40,6 +42,15 @@ models::NirCubaLif::Parameters cuba_lif(const hw::CurrentCompartment::Parameters
 }
 
 }  // namespace
+
+hw::CurrentExpert nir_expressible(hw::CurrentExpert expert) {
+  for (auto* c : {&expert.excitatory, &expert.inhibitory}) {
+    c->refractory_steps = c->holdoff_steps = 0;
+    c->v_min = -std::numeric_limits<double>::infinity();
+    c->u_init = c->v_init = 0;
+  }
+  return expert;
+}
 
 ExpertExport current_expert_spec(const hw::CurrentExpert& e) {
   ExpertExport out;

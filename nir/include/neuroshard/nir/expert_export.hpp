@@ -26,6 +26,10 @@ struct ExpertExport {
   std::vector<std::string> lost;   // what the graph does not keep, one sentence each
 };
 
+// The current form without what a NIR graph cannot hold (no refractory hold, no minimum interval,
+// no floor, initial values 0): the network the exported graph is, to measure what is lost.
+hw::CurrentExpert nir_expressible(hw::CurrentExpert expert);
+
 ExpertExport current_expert_spec(const hw::CurrentExpert& expert);
 // Writes the graph; returns what it does not keep. Per-synapse input delays are a NirError unless
 // options.drop_delays.

@@ -1,0 +1,153 @@
+// Networks and trained experts written as NIR graphs (nir/export.hpp, nir/expert_export.hpp).
+// NirExpert writes, beside its checks, the files that NIR's own code checks next (the ctest tests
+// nir_peer.expert_*, test/nir/CMakeLists.txt): expert.nir, expert-input.json, expert-run.json.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+
+#include "../support/error_message.hpp"
+#include "../support/scratch_folder.hpp"
+#include "../support/small_expert.hpp"
+#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/resource_profile.hpp"
+#include "neuroshard/nir/expert_export.hpp"
+#include "neuroshard/nir/export.hpp"
+#include "neuroshard/nir/graph.hpp"
+#include "neuroshard/nir/lowering.hpp"
+#include "neuroshard/nir/run.hpp"
+#include "peers.hpp"
+
+namespace neuroshard::nir {
+namespace {
+
+using nlohmann::json;
+using test_support::message_of;
+
+// 64 inputs -> 16 excitatory neurons with per-input delays, trained-looking thresholds.
+hw::CurrentExpert small_current_expert(bool per_source_delays) {
+  hw::ExpertNetwork e;
+  e.name = "small";
+  const models::Dense input = test_support::small_expert_input(29, 1, per_source_delays);
+  e.input_weights = input.weights;
+  e.input_delays_ms = input.delays_ms;
+  RandomStream rng(29, {2});
+  for (int k = 0; k < 16; ++k) e.theta_mv.push_back(float(20.0 + 10.0 * rng.uniform()));
+  return hw::map_to_current(e, hw::builtin_profile("loihi1"));
+}
+
+// Poisson-like input at `rate_hz` for `steps` steps of dt_ms, as events [step, input].
+json input_events(std::size_t inputs, Step steps, double dt_ms, double rate_hz) {
+  RandomStream rng(29, {3});
+  json events = json::array();
+  for (Step t = 0; t < steps; ++t)
+    for (std::size_t i = 0; i < inputs; ++i)
+      if (rng.uniform() < rate_hz * dt_ms / 1000.0) events.push_back({t, i});
+  return events;
+}
+
+// The excitatory spike count of the current form itself (CurrentCompartment, Schedule::ByPhase).
+std::uint64_t current_form_count(const hw::CurrentExpert& expert, const json& events, Step steps) {
+  PartitionConfig config;
+  config.dt_ms = expert.dt_ms;
+  config.max_delay_ms = (expert.input_delay_steps.maxCoeff() + 1) * expert.dt_ms;
+  Partition partition(config);
+  models::SpikeListSource::Parameters spikes;
+  for (const auto& e : events) spikes.spikes.push_back({e[0].get<double>() * expert.dt_ms, e[1].get<Index>()});
+  auto& input = partition.add_population<models::SpikeListSource>("input", expert.inputs(), spikes);
+  const hw::ExpertPopulations built = hw::build_current_expert(partition, input, expert);
+  auto& counts = partition.monitor_spike_counts(built.excitatory);
+  partition.run_steps(steps);
+  return counts.total();
+}
+
+std::filesystem::path work_folder() {
+  const std::filesystem::path folder = NEUROSHARD_NIR_WORK;
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+// The graph's spikes are those of the current form without what NIR cannot express (the
+// refractory hold above all); the whole current form's count is recorded (docs/nir.md).
+TEST(NirExpert, ItsGraphRunsLikeTheCurrentFormNirCanExpress) {
+  const hw::CurrentExpert expert = small_current_expert(true);
+  const std::filesystem::path graph = work_folder() / "expert.nir";
+  const auto lost = write_expert_nir(expert, graph);
+  EXPECT_FALSE(lost.empty());
+
+  const Step steps = Step(std::llround(2000.0 / expert.dt_ms));  // 2 s
+  const json input{{"dt", expert.dt_ms / 1000.0}, {"steps", steps},
+                   {"inputs", {{"input", {{"events", input_events(expert.inputs(), steps, expert.dt_ms, 60.0)}}}}}};
+  std::ofstream(work_folder() / "expert-input.json") << input.dump();
+  const json ran = run_nir(graph, input);
+  std::ofstream(work_folder() / "expert-run.json") << ran.dump();
+
+  double total = 0;
+  for (const auto& c : ran["outputs"]["output"]["counts"]) total += c.get<double>();
+  const json& events = input["inputs"]["input"]["events"];
+  const double expressible = double(current_form_count(nir_expressible(expert), events, steps));
+  const double whole = double(current_form_count(expert, events, steps));
+  ASSERT_GT(expressible, 50.0);
+  EXPECT_NEAR(total, expressible, 0.05 * expressible) << "NIR graph " << total << " spikes, current form " << expressible;
+  std::cout << fmt::format("exported expert: {} spikes; its current form without what NIR lacks {}, the whole current "
+                           "form {}\n", total, expressible, whole);
+  RecordProperty("nir_spikes", std::to_string(total));
+  RecordProperty("expressible_current_form_spikes", std::to_string(expressible));
+  RecordProperty("current_form_spikes", std::to_string(whole));
+}
+
+TEST(NirExpert, TheGraphHasTheExpertsShape) {
+  const hw::CurrentExpert expert = small_current_expert(true);
+  const test_support::ScratchFolder folder("nir-export");
+  write_expert_nir(expert, folder.path() / "e.nir");
+  const Graph g = read_graph(folder.path() / "e.nir");
+  EXPECT_EQ(g.node("input").type, "Input");
+  EXPECT_EQ(g.node("exc").type, "CubaLIF");
+  EXPECT_EQ(g.node("inh").type, "CubaLIF");
+  EXPECT_EQ(g.node("output").type, "Output");
+  EXPECT_EQ(g.node("input_to_exc").at("weight").shape, (std::vector<std::size_t>{16, 64}));  // (out, in)
+  EXPECT_FLOAT_EQ(float(g.node("input_to_exc").at("weight").values[1 * 64 + 2]), expert.input_weights(2, 1));
+  EXPECT_EQ(g.node("input_to_exc_delay").at("delay").values.size(), 64u);
+  EXPECT_NEAR(g.node("input_to_exc_delay").at("delay").values[5], expert.input_delay_steps(5, 0) * expert.dt_ms / 1000, 1e-9);
+  // Per-neuron thresholds, theta included; time constants in seconds.
+  for (std::size_t k = 0; k < 16; ++k)
+    EXPECT_NEAR(g.node("exc").at("v_threshold").values[k], expert.excitatory.thresholds[k], 1e-5);
+  EXPECT_NEAR(g.node("exc").at("tau_syn").values[0], expert.dt_ms / expert.excitatory.du / 1000, 1e-9);
+  EXPECT_FLOAT_EQ(float(g.node("inh_to_exc").at("weight").values[1]), expert.inhibitory_to_excitatory);
+  EXPECT_EQ(g.node("inh_to_exc").at("weight").values[0], 0.0);  // all but self
+}
+
+TEST(NirExpert, PerSynapseDelaysAreRefusedUnlessDropped) {
+  const hw::CurrentExpert expert = small_current_expert(false);
+  const test_support::ScratchFolder folder("nir-export");
+  const std::string m = message_of<NirError>([&] { write_expert_nir(expert, folder.path() / "e.nir"); });
+  EXPECT_NE(m.find("projection input -> exc"), std::string::npos) << m;
+  EXPECT_NE(m.find("--drop-delays"), std::string::npos) << m;
+  const auto lost = write_expert_nir(expert, folder.path() / "e.nir", {.drop_delays = true});
+  EXPECT_NE(lost.back().find("dropped"), std::string::npos);
+  EXPECT_FALSE(read_graph(folder.path() / "e.nir").find("input_to_exc_delay"));
+}
+
+TEST(NirExport, RefusesModelsNirCannotExpress) {
+  NetworkSpec spec;
+  spec.add_population<models::SpikeListSource>("in", 2);
+  spec.add_population<models::LifCond>("cond", 2);
+  const std::string m = message_of<NirError>([&] { to_graph(spec); });
+  EXPECT_NE(m.find("population 'cond' (lif_cond)"), std::string::npos) << m;
+}
+
+TEST(NirExport, ASpecReadFromAGraphIsWrittenBackAndRunsTheSame) {
+  NEUROSHARD_REQUIRE_NIR_PEERS();
+  const test_support::ScratchFolder folder("nir-export");
+  const json input = test_support::read_json_file(test_support::nir_peers() / "reference_input.json");
+  write_nir(load_nir(test_support::nir_peers() / "reference_graph.nir", 1e-3), folder.path() / "again.nir");
+  const json first = run_nir(test_support::nir_peers() / "reference_graph.nir", input);
+  const json again = run_nir(folder.path() / "again.nir", input);
+  EXPECT_EQ(again["outputs"], first["outputs"]);
+  EXPECT_EQ(again["nodes"]["lif"]["spike_steps"], first["nodes"]["lif"]["spike_steps"]);
+}
+
+}  // namespace
+}  // namespace neuroshard::nir
