@@ -17,6 +17,8 @@ packages=(
   # libraries
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libopencv-dev nlohmann-json3-dev
   libcli11-dev libtomlplusplus-dev libxtensor-dev
+  # NIR graph files (HDF5), and NIR's own reader for the tests that check them
+  libhdf5-dev python3-h5py
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fixture scripts and the Brian2 comparison

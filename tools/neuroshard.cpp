@@ -1,6 +1,6 @@
-// The neuroshard command-line program: `neuroshard vpr ...` (place recognition) and, where built,
-// `neuroshard hw ...` (hardware mapping) and `neuroshard nir ...` (NIR graph files). Argument parsing and output only; the work is in the
-// libraries.
+// The neuroshard command-line program: `neuroshard vpr ...` (place recognition), `neuroshard nir
+// ...` (NIR graph files) and, where built, `neuroshard hw ...` (hardware mapping). Argument parsing
+// and output only; the work is in the libraries.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
