@@ -148,7 +148,7 @@ std::vector<double> per_source_delays(const ProjectionSpec& j, const Synapses& s
       if (std::isnan(first)) first = d;
       if (d != first) {
         if (options.drop_delays) return std::vector<double>(sources, 0.0);
-        throw NirError(fmt::format("projection {} -> {}: source {} has synapses of different delays ({} and {} ms); NIR "
+        throw NirError(fmt::format("projection {} -> {}: source {} has synapses of different delays ({:g} and {:g} ms); NIR "
                                    "delays act per channel, so per-synapse delays cannot be written (drop them with "
                                    "--drop-delays)",
                                    j.source, j.target, src, first, d));

@@ -69,33 +69,43 @@ std::filesystem::path work_folder() {
   return folder;
 }
 
-// The graph's spikes are those of the current form without what NIR cannot express (the
-// refractory hold above all); the whole current form's count is recorded (docs/nir.md).
-TEST(NirExpert, ItsGraphRunsLikeTheCurrentFormNirCanExpress) {
-  const hw::CurrentExpert expert = small_current_expert(true);
-  const std::filesystem::path graph = work_folder() / "expert.nir";
-  const auto lost = write_expert_nir(expert, graph);
-  EXPECT_FALSE(lost.empty());
+struct ExpertRun {
+  double graph_spikes;  // the exported graph's, run by nir run
+  json input, run;
+};
 
-  const Step steps = Step(std::llround(2000.0 / expert.dt_ms));  // 2 s
-  const json input{{"dt", expert.dt_ms / 1000.0}, {"steps", steps},
-                   {"inputs", {{"input", {{"events", input_events(expert.inputs(), steps, expert.dt_ms, 60.0)}}}}}};
-  std::ofstream(work_folder() / "expert-input.json") << input.dump();
-  const json ran = run_nir(graph, input);
-  std::ofstream(work_folder() / "expert-run.json") << ran.dump();
-
+ExpertRun run_exported(const hw::CurrentExpert& expert, const std::filesystem::path& graph, Step steps) {
+  write_expert_nir(expert, graph);
+  json input{{"dt", expert.dt_ms / 1000.0}, {"steps", steps},
+             {"inputs", {{"input", {{"events", input_events(expert.inputs(), steps, expert.dt_ms, 60.0)}}}}}};
+  json ran = run_nir(graph, input);
   double total = 0;
   for (const auto& c : ran["outputs"]["output"]["counts"]) total += c.get<double>();
-  const json& events = input["inputs"]["input"]["events"];
-  const double expressible = double(current_form_count(nir_expressible(expert), events, steps));
-  const double whole = double(current_form_count(expert, events, steps));
-  ASSERT_GT(expressible, 50.0);
-  EXPECT_NEAR(total, expressible, 0.05 * expressible) << "NIR graph " << total << " spikes, current form " << expressible;
-  std::cout << fmt::format("exported expert: {} spikes; its current form without what NIR lacks {}, the whole current "
-                           "form {}\n", total, expressible, whole);
-  RecordProperty("nir_spikes", std::to_string(total));
-  RecordProperty("expressible_current_form_spikes", std::to_string(expressible));
-  RecordProperty("current_form_spikes", std::to_string(whole));
+  return {total, std::move(input), std::move(ran)};
+}
+
+// The exported graph gives the current form's spike count within 5 %, its inhibitory refractory
+// hold approximated, and the count of the current form without what NIR cannot express, exactly
+// (but for rounding: float currents in the compartment, double in the graph).
+TEST(NirExpert, ItsGraphRunsLikeTheCurrentForm) {
+  const hw::CurrentExpert expert = small_current_expert(true);
+  const Step steps = Step(std::llround(2000.0 / expert.dt_ms));  // 2 s
+  const ExpertRun whole = run_exported(expert, work_folder() / "expert.nir", steps);
+  std::ofstream(work_folder() / "expert-input.json") << whole.input.dump();
+  std::ofstream(work_folder() / "expert-run.json") << whole.run.dump();
+  const json& events = whole.input["inputs"]["input"]["events"];
+  const double current_form = double(current_form_count(expert, events, steps));
+  ASSERT_GT(current_form, 100.0);
+  EXPECT_NEAR(whole.graph_spikes, current_form, 0.05 * current_form);
+
+  const hw::CurrentExpert bare = nir_expressible(expert);
+  const ExpertRun expressible = run_exported(bare, work_folder() / "expressible-expert.nir", steps);
+  const double bare_form = double(current_form_count(bare, events, steps));
+  EXPECT_NEAR(expressible.graph_spikes, bare_form, 0.01 * bare_form);
+  std::cout << fmt::format("exported expert {} spikes, its current form {}; without what NIR lacks {} and {}\n",
+                           whole.graph_spikes, current_form, expressible.graph_spikes, bare_form);
+  RecordProperty("graph_spikes", std::to_string(whole.graph_spikes));
+  RecordProperty("current_form_spikes", std::to_string(current_form));
 }
 
 TEST(NirExpert, TheGraphHasTheExpertsShape) {
@@ -111,9 +121,14 @@ TEST(NirExpert, TheGraphHasTheExpertsShape) {
   EXPECT_FLOAT_EQ(float(g.node("input_to_exc").at("weight").values[1 * 64 + 2]), expert.input_weights(2, 1));
   EXPECT_EQ(g.node("input_to_exc_delay").at("delay").values.size(), 64u);
   EXPECT_NEAR(g.node("input_to_exc_delay").at("delay").values[5], expert.input_delay_steps(5, 0) * expert.dt_ms / 1000, 1e-9);
-  // Per-neuron thresholds, theta included; time constants in seconds.
+  // Per-neuron thresholds, theta included, from the initial potential (NIR's v starts at 0);
+  // time constants in seconds.
+  const double v0 = std::max(expert.excitatory.v_init, expert.excitatory.v_min);
+  ASSERT_LT(v0, 0.0);
   for (std::size_t k = 0; k < 16; ++k)
-    EXPECT_NEAR(g.node("exc").at("v_threshold").values[k], expert.excitatory.thresholds[k], 1e-5);
+    EXPECT_NEAR(g.node("exc").at("v_threshold").values[k], expert.excitatory.thresholds[k] - v0, 1e-5);
+  EXPECT_NEAR(g.node("exc").at("v_reset").values[0], -v0, 1e-5);
+  EXPECT_LT(g.node("inh").at("v_reset").values[0], -std::max(expert.inhibitory.v_init, expert.inhibitory.v_min));
   EXPECT_NEAR(g.node("exc").at("tau_syn").values[0], expert.dt_ms / expert.excitatory.du / 1000, 1e-9);
   EXPECT_FLOAT_EQ(float(g.node("inh_to_exc").at("weight").values[1]), expert.inhibitory_to_excitatory);
   EXPECT_EQ(g.node("inh_to_exc").at("weight").values[0], 0.0);  // all but self

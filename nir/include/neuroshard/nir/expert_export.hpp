@@ -7,10 +7,13 @@
 // With tau_syn = dt / du, tau_mem = dt / dv, w_in = 1 / du, R = 1 / dv, v_leak = bias / dv and
 // weights in mV per step, NIR's I is the compartment's u, and
 //   I <- I (1 - du) + a,  v <- v (1 - dv) + bias + I (the I of the step's start), spike if v > threshold
-// is the compartment's update. What cannot be written (docs/nir.md): the refractory hold, the
-// minimum interval between spikes, the floor v_min, initial values other than 0, per-synapse
-// delays (refused unless dropped), and the one step more that the inhibition takes, NIR running
-// the edge that closes the exc -> inh -> exc cycle one step late.
+// is the compartment's update, NIR's v measured from the compartment's initial potential (NIR
+// starts at 0). The refractory hold cannot be written: an inhibitory neuron's is approximated by a
+// reset below 0 by the charge one spike of its excitatory partner brings during the hold (without
+// it, each excitatory spike makes its partner fire every other step). Not kept (docs/nir.md): the
+// excitatory neurons' hold, the minimum interval between spikes, the floor v_min, a non-zero
+// initial u, per-synapse delays (refused unless dropped), and one step of the inhibition's
+// latency, NIR running the edge that closes the exc -> inh -> exc cycle one step late.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -27,7 +30,7 @@ struct ExpertExport {
 };
 
 // The current form without what a NIR graph cannot hold (no refractory hold, no minimum interval,
-// no floor, initial values 0): the network the exported graph is, to measure what is lost.
+// no floor, u starting at 0): the network its exported graph is exactly, to measure what is lost.
 hw::CurrentExpert nir_expressible(hw::CurrentExpert expert);
 
 ExpertExport current_expert_spec(const hw::CurrentExpert& expert);
