@@ -24,7 +24,7 @@ target_link_libraries(consumer PRIVATE neuroshard::core neuroshard::models neuro
 # compiled with the warnings most projects turn on, as errors. The package's include folder is
 # taken as an ordinary one here (imported targets' are system folders, whose warnings compilers
 # hide); its dependencies' stay system folders.
-set_target_properties(neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw PROPERTIES SYSTEM FALSE)
+set_target_properties(neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw neuroshard::nir PROPERTIES SYSTEM FALSE)
 get_target_property(include_dirs neuroshard::core INTERFACE_INCLUDE_DIRECTORIES)
 set(includes "")
 foreach(dir IN LISTS include_dirs)
@@ -38,7 +38,7 @@ if(includes STREQUAL "")
 endif()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp "${includes}int main() {}\n")
 add_executable(all_headers ${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp)
-target_link_libraries(all_headers PRIVATE neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw)
+target_link_libraries(all_headers PRIVATE neuroshard::core neuroshard::models neuroshard::ensemble neuroshard::hw neuroshard::nir)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(all_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
 endif()
