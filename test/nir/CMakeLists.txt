@@ -3,7 +3,7 @@
 set(NEUROSHARD_NIR_PEERS "${PROJECT_SOURCE_DIR}/../shared/peers/nir" CACHE PATH "Folder of NIR's reference code and sample files")
 set(nir_work ${CMAKE_CURRENT_BINARY_DIR}/nir-work)
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-neuroshard_test(nir_tests SOURCES ${TESTS} LIBS neuroshard::nir PkgConfig::HDF5 WHOLE_SUITES NirExpert)
+neuroshard_test(nir_tests SOURCES ${TESTS} LIBS neuroshard::nir neuroshard::ensemble PkgConfig::HDF5 WHOLE_SUITES NirExpert)
 target_compile_definitions(nir_tests PRIVATE NEUROSHARD_NIR_PEERS="${NEUROSHARD_NIR_PEERS}" NEUROSHARD_NIR_WORK="${nir_work}")
 set_tests_properties(NirExpert PROPERTIES FIXTURES_SETUP nir_expert_files)
 
