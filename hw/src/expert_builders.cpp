@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "neuroshard/hw/current_compartment.hpp"
+#include "neuroshard/hw/float_compartment.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
 #include "neuroshard/hw/fixed_conductance_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
@@ -53,8 +53,8 @@ ExpertPopulations build_conductance_expert(Partition& partition, PopulationBase&
 ExpertPopulations build_current_expert(Partition& partition, PopulationBase& input, const CurrentExpert& e) {
   require_step(partition, e.dt_ms, "current-based");
   require_inputs(input, e.inputs());
-  auto& exc = partition.add_population<CurrentCompartment>("exc", e.excitatory_size(), e.excitatory);
-  auto& inh = partition.add_population<CurrentCompartment>("inh", e.excitatory_size(), e.inhibitory);
+  auto& exc = partition.add_population<FloatCompartment>("exc", e.excitatory_size(), e.excitatory);
+  auto& inh = partition.add_population<FloatCompartment>("inh", e.excitatory_size(), e.inhibitory);
   const Eigen::MatrixXf delays_ms = e.input_delay_steps.cast<float>() * float(e.dt_ms);
   auto& projection = partition.connect(input, exc, "a_in", models::Dense{e.input_weights, delays_ms});
   partition.connect(exc, inh, "a_in", models::OneToOne{e.excitatory_to_inhibitory});

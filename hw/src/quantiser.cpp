@@ -176,7 +176,7 @@ FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, con
                                   {"the largest weight", safe_ratio(weight_field, std::abs(c.excitatory_to_inhibitory))}},
                                  ci.v_min, pow2, pi.scale_reason);
 
-  const auto population = [&](const CurrentCompartment::Parameters& src, PopulationQuantisation& r,
+  const auto population = [&](const FloatCompartment::Parameters& src, PopulationQuantisation& r,
                               FixedCompartment::Parameters& p, std::span<const std::int32_t> cores) {
     quantise_decays(src.du, src.dv, p, r);
     quantise_bias(src.bias, r.scale_per_mv, p, r);

@@ -11,7 +11,7 @@
 
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/core/random.hpp"
-#include "neuroshard/hw/current_compartment.hpp"
+#include "neuroshard/hw/float_compartment.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/models/connectivity.hpp"
@@ -57,12 +57,12 @@ Trajectory run(const std::vector<Spike>& input, Step steps, Build&& build, doubl
 
 Trajectory run_float(const std::vector<Spike>& input, Step steps) {
   return run(input, steps, [](Partition& p, PopulationBase& source) -> PopulationBase& {
-    hw::CurrentCompartment::Parameters c;
+    hw::FloatCompartment::Parameters c;
     c.du = kDu / 4096.0;
     c.dv = kDv / 4096.0;
     c.thresholds = {20.0};
     c.refractory_steps = 3;
-    auto& neuron = p.add_population<hw::CurrentCompartment>("cx", 1, c);
+    auto& neuron = p.add_population<hw::FloatCompartment>("cx", 1, c);
     Eigen::MatrixXf w(2, 1);
     w << 1.5f, -0.75f;
     p.connect(source, neuron, "a_in", models::Dense{w});

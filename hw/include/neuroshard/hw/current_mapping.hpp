@@ -1,5 +1,5 @@
 #pragma once
-// Maps the conductance-based expert onto current-based compartments (CurrentCompartment), the
+// Maps the conductance-based expert onto current-based compartments (FloatCompartment), the
 // only kind a Loihi-style core computes. The approximation, documented in docs/hardware.md:
 //  - voltages are measured from the reset potential (the hardware resets to 0); a resting
 //    potential other than the reset becomes a constant bias;
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "neuroshard/hw/current_compartment.hpp"
+#include "neuroshard/hw/float_compartment.hpp"
 #include "neuroshard/hw/expert_network.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -76,7 +76,7 @@ struct MappingReport {
 struct CurrentExpert {
   std::string name;
   double dt_ms = 0;
-  CurrentCompartment::Parameters excitatory, inhibitory;
+  FloatCompartment::Parameters excitatory, inhibitory;
   Eigen::MatrixXf input_weights;        // inputs x excitatory, mV per step added to u
   IntMatrix input_delay_steps;          // inputs x excitatory
   float excitatory_to_inhibitory = 0;   // mV per step

@@ -16,7 +16,7 @@ namespace neuroshard::hw {
 
 enum class Backend {
   FloatConductance,  // models::LifCondAdaptive + LifCond, the reference
-  FloatCurrent,      // CurrentCompartment, at the hardware step
+  FloatCurrent,      // FloatCompartment, at the hardware step
   FixedCurrent,      // FixedCompartment + integer synapses, bit-accurate
   FixedConductance,  // FixedConductanceCompartment + integer synapses, bit-accurate (programmable neurons)
 };

@@ -22,7 +22,7 @@
 
 namespace neuroshard::hw {
 
-struct CurrentCompartment {
+struct FloatCompartment {
   static constexpr std::string_view name = "compartment_float";
   static constexpr std::array<std::string_view, 1> ports{"a_in"};
   static constexpr std::array<std::string_view, 4> variables{"u", "v", "threshold", "refractory"};
@@ -117,6 +117,6 @@ struct CurrentCompartment {
   static constexpr std::int32_t kLongAgo = std::int32_t{1} << 30;
 };
 
-static_assert(NeuronModel<CurrentCompartment>);
+static_assert(NeuronModel<FloatCompartment>);
 
 }  // namespace neuroshard::hw
