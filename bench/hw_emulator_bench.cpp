@@ -14,9 +14,11 @@
 
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/ensemble/expert_spec.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/expert_forms.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/models/poisson_source.hpp"
+
+#include "../test/support/hw_forms.hpp"  // a synthetic expert as a spec
 
 namespace {
 
@@ -39,41 +41,36 @@ const hw::ExpertForms& expert() {
       prototypes.push_back(grey_28x28(5000 + 10 * k));
       for (float& v : prototypes.back()) v /= 255.f;
     }
-    const auto profile = hw::builtin_profile("loihi2");
-    hw::ExpertForms f;
     // The expert's shape (its spec with no weights yet), trained by synthetic prototypes.
     const hw::ExpertNetwork shape = hw::expert_network(ensemble::expert_spec(
         {}, {}, models::Dense{Eigen::MatrixXf::Zero(784, 400)}, {}, ensemble::ExpertDrive::Spikes, false));
-    f.reference = hw::synthetic_expert(shape, prototypes);
-    f.current = hw::map_to_current(f.reference, profile);
-    f.fixed = hw::quantise(f.current, profile);
-    f.fixed_conductance = hw::quantise_conductance(f.reference, f.current, profile);
-    return f;
+    const hw::ExpertNetwork trained = hw::synthetic_expert(shape, prototypes);
+    return hw::expert_forms({"synthetic", test_support::hw_expert_spec(trained)}, hw::builtin_profile("loihi2"));
   }();
   return forms;
+}
+
+// One form at the step asked for (the float engine runs at any), with Poisson input.
+NetworkSpec presented(hw::Backend backend, double dt_ms, const hw::ExpertForms& forms) {
+  NetworkSpec spec = forms.spec(backend);
+  spec.partition = {.dt_ms = dt_ms, .seed = 7};
+  spec.population("input").model = ModelSpec::of<models::PoissonSource>();
+  spec.monitors.clear();
+  return spec;
 }
 
 struct Presenter {
   Partition partition;
   Population<models::PoissonSource>& input;
-  hw::ExpertPopulations expert;
   SpikeCountMonitor& counts;
   std::vector<float> rates;
 
   Presenter(hw::Backend backend, double dt_ms, const hw::ExpertForms& forms)
-      : partition({.dt_ms = dt_ms, .seed = 7}),
-        input(partition.add_population<models::PoissonSource>("input", 784)),
-        expert(build(backend, dt_ms, forms)),
-        counts(partition.monitor_spike_counts(expert.excitatory)),
+      : partition(presented(backend, dt_ms, forms)),
+        input(partition.population_as<models::PoissonSource>("input")),
+        counts(partition.monitor_spike_counts(partition.population("exc"))),
         rates(grey_28x28(5000)) {
     for (float& r : rates) r /= 4.f;
-  }
-
-  hw::ExpertPopulations build(hw::Backend backend, double dt_ms, const hw::ExpertForms& forms) {
-    if (backend != hw::Backend::FloatConductance) return hw::build_expert(partition, input, forms, backend);
-    hw::ExpertNetwork reference = forms.reference;  // the float engine, at the step asked for
-    reference.dt_ms = dt_ms;
-    return hw::build_conductance_expert(partition, input, reference);
   }
 
   void present() {
@@ -105,12 +102,14 @@ void run(benchmark::State& state, hw::Backend backend, double dt_ms) {
 
 void BM_FloatConductanceExpert(benchmark::State& state) { run(state, hw::Backend::FloatConductance, 0.1); }
 void BM_FloatConductanceExpertAtHwStep(benchmark::State& state) {
-  run(state, hw::Backend::FloatConductance, expert().current.dt_ms);
+  run(state, hw::Backend::FloatConductance, expert().dt_ms(hw::Backend::FloatCurrent));
 }
-void BM_FloatCurrentExpert(benchmark::State& state) { run(state, hw::Backend::FloatCurrent, expert().current.dt_ms); }
-void BM_FixedExpert(benchmark::State& state) { run(state, hw::Backend::FixedCurrent, expert().fixed.dt_ms); }
+void BM_FloatCurrentExpert(benchmark::State& state) {
+  run(state, hw::Backend::FloatCurrent, expert().dt_ms(hw::Backend::FloatCurrent));
+}
+void BM_FixedExpert(benchmark::State& state) { run(state, hw::Backend::FixedCurrent, expert().dt_ms(hw::Backend::FixedCurrent)); }
 void BM_FixedConductanceExpert(benchmark::State& state) {
-  run(state, hw::Backend::FixedConductance, expert().fixed_conductance->dt_ms);
+  run(state, hw::Backend::FixedConductance, expert().dt_ms(hw::Backend::FixedConductance));
 }
 
 BENCHMARK(BM_FloatConductanceExpert)->Unit(benchmark::kMillisecond)->MinTime(2.0);

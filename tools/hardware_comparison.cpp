@@ -78,8 +78,8 @@ double agreement(const ensemble::Evaluation& a, const ensemble::Evaluation& b) {
 
 }  // namespace
 
-hw::ExpertNetwork hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
-  return hw::expert_network(ensemble::answering_spec(config, model), fmt::format("expert-{:04d}", model.block));
+hw::NamedExpert hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
+  return {fmt::format("expert-{:04d}", model.block), ensemble::answering_spec(config, model)};
 }
 
 std::vector<ensemble::ExpertModel> load_expert_folder(const fs::path& folder, const ensemble::ExpertConfig& config) {
@@ -104,7 +104,7 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
   const ensemble::VprPipeline::TestSet set = pipeline.test_set();
   const std::size_t experts = set.experts.size(), queries = set.queries.size();
 
-  std::vector<hw::ExpertNetwork> networks;
+  std::vector<hw::NamedExpert> networks;
   for (const auto& expert : set.experts) networks.push_back(hardware_expert(config.expert, expert));
   HardwareComparison comparison{config.protocol, experts, queries, set.theta_h,
                                 hw::compile(networks, profile, compile_options), {}};
@@ -149,12 +149,12 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
       }
       if (answers[b][i].rows() != Eigen::Index(queries)) {
         if (spikes_draw != runs[b].draw) {
-          spikes = hw::poisson_presentations(rates, schedule, forms.reference.dt_ms,
+          spikes = hw::poisson_presentations(rates, schedule, forms.dt_ms(hw::Backend::FloatConductance),
                                              draw_seed(config.seed, expert.block, runs[b].draw));
           spikes_draw = runs[b].draw;
         }
-        const hw::PresentationRun run = hw::run_presentations(forms, backend, spikes, queries, schedule);
-        answers[b][i] = to_counts(run.excitatory_counts, forms.reference.excitatory_size());
+        const hw::PresentationRun run = hw::run_presentations(forms.spec(backend), spikes, queries, schedule);
+        answers[b][i] = to_counts(run.excitatory_counts, forms.excitatory_size());
         if (!file.empty()) ensemble::save_counts(file, {expert.block, name, hash, answers[b][i]});
       }
       const std::size_t now = done += queries;

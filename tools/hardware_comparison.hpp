@@ -17,8 +17,8 @@
 namespace neuroshard::tools {
 
 // A trained expert as it answers queries (under the configuration's test-time variant), in the
-// form hw/ takes.
-hw::ExpertNetwork hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model);
+// form hw/ takes: its spec, named expert-NNNN.
+hw::NamedExpert hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model);
 
 // Every trained expert file (expert-*.nsx) of a folder, in block order, each checked against the
 // configuration's training hash. Throws DataError naming the folder when it holds none.

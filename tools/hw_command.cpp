@@ -68,7 +68,7 @@ void run_compile(const HwOptions& options) {
   const ensemble::ProtocolConfig config = protocol_config(options);
   const hw::ResourceProfile profile = resolve_profile(options.profile);
   const fs::path out = options.out.empty() ? fs::path("neuroshard-out") / "hardware" : fs::path(options.out);
-  std::vector<hw::ExpertNetwork> networks;
+  std::vector<hw::NamedExpert> networks;
   for (const auto& expert : load_expert_folder(options.model, config.expert))
     networks.push_back(hardware_expert(config.expert, expert));
   spdlog::info("compiling {} experts from {} for {}", networks.size(), options.model, profile.name);

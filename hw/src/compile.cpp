@@ -7,25 +7,26 @@ namespace neuroshard::hw {
 namespace {
 
 // Threshold mantissas before any per-core limit: the identity of each neuron's threshold.
-std::vector<std::int32_t> unlimited_threshold_mantissas(const CurrentExpert& current, const ResourceProfile& profile,
+std::vector<std::int32_t> unlimited_threshold_mantissas(const NetworkSpec& current, const ResourceProfile& profile,
                                                         const QuantiserOptions& options) {
   ResourceProfile unlimited = profile;
   unlimited.core.threshold_configurations = 0;
-  return quantise(current, unlimited, options).excitatory.threshold_mantissas;
+  return quantise(current, unlimited, options).spec.population("exc").model.parameters<FixedCompartment>().threshold_mantissas;
 }
 
 }  // namespace
 
-HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourceProfile& profile, const CompileOptions& options) {
+HardwareReport compile(std::span<const NamedExpert> experts, const ResourceProfile& profile, const CompileOptions& options) {
   HardwareReport report{profile, options, {}, {}, std::nullopt};
   std::vector<NetworkGraph> graphs;
-  for (const ExpertNetwork& e : experts) {
+  for (const NamedExpert& e : experts) {
     CompiledExpert c;
-    c.forms.reference = e;
-    c.forms.current = map_to_current(e, profile, options.mapping);
-    auto ids = unlimited_threshold_mantissas(c.forms.current, profile, options.quantiser);
-    if (ids.size() == 1) ids.assign(c.forms.current.excitatory_size(), ids.front());
-    c.graph = expert_graph(c.forms.current, options.quantiser.weight_bits, std::move(ids));
+    c.forms.name = e.name;
+    c.forms.reference = e.spec;
+    c.forms.current = map_to_current(e.spec, profile, options.mapping);
+    auto ids = unlimited_threshold_mantissas(c.forms.current.spec, profile, options.quantiser);
+    if (ids.size() == 1) ids.assign(c.forms.excitatory_size(), ids.front());
+    c.graph = expert_graph(c.forms.current.spec, e.name, options.quantiser.weight_bits, std::move(ids));
     graphs.push_back(c.graph);
     report.experts.push_back(std::move(c));
   }
@@ -35,9 +36,10 @@ HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourcePro
   for (std::size_t i = 0; i < report.experts.size(); ++i) {
     auto& c = report.experts[i];
     const auto& core_of = report.allocation.partitions[i].core_of[c.graph.population_index("exc")];
-    c.forms.fixed = quantise(c.forms.current, profile, options.quantiser, core_of);
+    c.forms.fixed = quantise(c.forms.current.spec, profile, options.quantiser, {{"exc", core_of}});
     if (profile.neurons.programmable_neurons)
-      c.forms.fixed_conductance = quantise_conductance(c.forms.reference, c.forms.current, profile, options.quantiser);
+      c.forms.fixed_conductance =
+          quantise_conductance(c.forms.reference, c.forms.current.spec, profile, options.quantiser);
   }
   return report;
 }
@@ -50,10 +52,10 @@ const CostReport& measure_queries(HardwareReport& report, std::span<const std::v
   std::vector<std::vector<ActivityRecord>> per_expert;
   for (std::size_t i = 0; i < report.experts.size(); ++i) {
     const auto& c = report.experts[i];
-    const auto spikes = poisson_presentations(query_rates, schedule, c.forms.current.dt_ms, seed);
+    const auto spikes = poisson_presentations(query_rates, schedule, c.forms.dt_ms(Backend::FloatCurrent), seed);
     const OperationCounting counting{c.graph, report.allocation, i, report.profile};
     per_expert.push_back(
-        run_presentations(c.forms, backend, spikes, query_rates.size(), schedule, &counting).activity);
+        run_presentations(c.forms.spec(backend), spikes, query_rates.size(), schedule, &counting).activity);
   }
   // Experts run side by side within a query; queries follow one another.
   ActivityRecord all;
@@ -75,9 +77,9 @@ nlohmann::json HardwareReport::to_json() const {
   using nlohmann::json;
   json experts_json = json::array();
   for (const auto& c : experts)
-    experts_json.push_back({{"name", c.forms.reference.name},
-                            {"inputs", c.forms.reference.inputs()},
-                            {"excitatory", c.forms.reference.excitatory_size()},
+    experts_json.push_back({{"name", c.forms.name},
+                            {"inputs", c.forms.inputs()},
+                            {"excitatory", c.forms.excitatory_size()},
                             {"mapping", c.forms.current.report.to_json()},
                             {"quantisation", c.forms.fixed.report.to_json()},
                             {"conductance_quantisation", c.forms.fixed_conductance

@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/models/integration.hpp"
+#include "form_rewrite.hpp"
+#include "neuroshard/hw/expert_network.hpp"
+#include "neuroshard/hw/twins.hpp"
 #include "quantisation_common.hpp"
 
 namespace neuroshard::hw {
@@ -44,18 +48,17 @@ void membrane_rate(double rate, FixedConductanceCompartment::Parameters& p, Cond
 }
 
 struct PopulationSource {
-  const char* name;
   double e_rest, e_exc, e_inh, v_reset, v_init, tau_m, tau_ge, tau_gi, refractory_ms;
   models::Integration conductances;
   std::vector<double> thresholds_mv;
   std::int32_t holdoff_steps;
 };
 
-ConductancePopulationQuantisation quantise_population(const PopulationSource& src, double reference_dt,
-                                                      double hw_dt, std::int32_t substeps, int accumulator_bits,
-                                                      FixedConductanceCompartment::Parameters& p) {
-  ConductancePopulationQuantisation r;
-  r.name = src.name;
+void quantise_population(const PopulationSource& src, const FixedContext& c, FixedConductanceCompartment::Parameters& p,
+                         ConductancePopulationQuantisation& r) {
+  const double reference_dt = c.reference_dt_ms, hw_dt = c.hw_dt_ms;
+  const std::int32_t substeps = c.substeps;
+  const int accumulator_bits = int(c.profile.neurons.dendritic_accumulator_bits);
   std::vector<Potential> potentials{{"E_rest", src.e_rest}, {"E_exc", src.e_exc}, {"E_inh", src.e_inh},
                                     {"v_reset", src.v_reset}, {"v_init", src.v_init}};
   for (double t : src.thresholds_mv) potentials.push_back({"a threshold", t});
@@ -81,79 +84,116 @@ ConductancePopulationQuantisation quantise_population(const PopulationSource& sr
   p.refractory_steps = r.refractory_steps = models::duration_steps(src.refractory_ms, hw_dt, "refractory_ms");
   p.holdoff_steps = r.holdoff_steps = src.holdoff_steps;
   p.accumulator_bits = accumulator_bits;
-  return r;
 }
 
 }  // namespace
 
-FixedConductanceExpert quantise_conductance(const ExpertNetwork& e, const CurrentExpert& mapped,
-                                            const ResourceProfile& profile, const QuantiserOptions& o) {
-  e.validate();
+FixedConductanceForm quantise_conductance(const NetworkSpec& reference, const NetworkSpec& mapped,
+                                          const ResourceProfile& profile, const QuantiserOptions& o) {
+  expert_network(reference).validate();
   if (!profile.neurons.programmable_neurons)
     fail_parameter("the conductance-based expert needs programmable neurons; profile '{}' has none (use the "
                    "current-based mapping)", profile.name);
   require_weight_bits(profile, o);
-  const double ratio = mapped.dt_ms / e.dt_ms;
+  const double reference_dt = reference.partition.dt_ms, hw_dt = mapped.partition.dt_ms;
+  const double ratio = hw_dt / reference_dt;
   const auto substeps = static_cast<std::int32_t>(std::llround(ratio));
   if (substeps < 1 || std::abs(ratio - substeps) > 1e-9)
-    fail_parameter("hardware step {} ms is not a whole multiple of the reference step {} ms", mapped.dt_ms, e.dt_ms);
-  if (mapped.input_delay_steps.rows() != Eigen::Index(e.inputs()) ||
-      mapped.input_delay_steps.cols() != Eigen::Index(e.excitatory_size()))
-    fail_parameter("the mapped network's delays are {}x{}, the expert is {}x{}", mapped.input_delay_steps.rows(),
-                   mapped.input_delay_steps.cols(), e.inputs(), e.excitatory_size());
+    fail_parameter("hardware step {} ms is not a whole multiple of the reference step {} ms", hw_dt, reference_dt);
+  if (mapped.projections.size() != reference.projections.size())
+    fail_parameter("the mapped network has {} projections, the expert {}", mapped.projections.size(),
+                   reference.projections.size());
+  for (std::size_t k = 0; k < mapped.projections.size(); ++k) {
+    const auto &a = reference.projections[k], &b = mapped.projections[k];
+    if (a.source != b.source || a.target != b.target)
+      fail_parameter("the mapped network's projection {} is {} -> {}, the expert's {} -> {}", k, b.source, b.target,
+                     a.source, a.target);
+  }
 
-  FixedConductanceExpert f;
-  f.name = e.name;
-  f.dt_ms = mapped.dt_ms;
+  FixedConductanceForm f;
   ConductanceQuantisationReport& report = f.report;
   report.options = o;
   const int accumulator_bits = int(profile.neurons.dendritic_accumulator_bits);
   report.accumulator_limit = (std::int64_t{1} << (accumulator_bits - 1)) - 1;
 
-  const auto& x = e.excitatory;
-  PopulationSource exc{"excitatory", x.e_rest_mv, x.e_exc_mv, x.e_inh_mv, x.v_reset_mv, x.v_init_mv, x.tau_m_ms,
-                       x.tau_ge_ms, x.tau_gi_ms, x.refractory_ms, x.conductances, {}, 0};
-  for (float theta : e.theta_mv) exc.thresholds_mv.push_back(x.v_thresh_mv - x.theta_offset_mv + theta);
-  exc.holdoff_steps = static_cast<std::int32_t>(std::floor(x.timer_threshold_ms / (x.timer_rate * mapped.dt_ms) + 1e-9));
-  const auto& y = e.inhibitory;
-  const PopulationSource inh{"inhibitory", y.e_rest_mv, y.e_exc_mv, y.e_inh_mv, y.v_reset_mv, y.v_init_mv, y.tau_m_ms,
-                             y.tau_ge_ms, y.tau_gi_ms, y.refractory_ms, y.conductances, {y.v_thresh_mv}, 0};
-  report.populations = {quantise_population(exc, e.dt_ms, mapped.dt_ms, substeps, accumulator_bits, f.excitatory),
-                        quantise_population(inh, e.dt_ms, mapped.dt_ms, substeps, accumulator_bits, f.inhibitory)};
+  // Populations, model by model.
+  f.spec = empty_form(reference, hw_dt);
+  std::map<std::string, double, std::less<>> units;
+  for (const PopulationSpec& p : reference.populations) {
+    const FixedContext context{profile, o, report_name(p.name), reference_dt, hw_dt, substeps, 0, {}};
+    visit_twinned_model(p.model, [&]<class M>() {
+      if constexpr (requires { typename Twins<M>::FixedConductance; }) {
+        ConductancePopulationQuantisation r;
+        r.name = context.name;
+        auto twin = Twins<M>::fixed_conductance(p.model.parameters<M>(), p, context, r);
+        f.spec.add(PopulationSpec{p.name, p.size, ModelSpec::of<typename Twins<M>::FixedConductance>(twin.parameters)});
+        units[p.name] = twin.units_per_weight;
+        report.populations.push_back(std::move(r));
+      }
+    });
+    if (!units.contains(p.name)) keep_source(reference, p, "fixed-point conductance", f.spec);
+  }
 
-  // Synapse groups: conductance jumps in g units of their target.
-  const double g_unit = std::ldexp(1.0, kConductanceShift);
-  const std::size_t cols = e.excitatory_size();
-  auto [input_synapses, input] =
-      quantise_dense("input -> excitatory g_e", e.input_weights, g_unit, mapped.input_delay_steps, profile, o);
-  f.input = std::move(input_synapses);
+  // Synapse groups: conductance jumps in g units of their target, at the mapped network's delays.
+  std::vector<FixedGroup> groups;
+  for (std::size_t k = 0; k < reference.projections.size(); ++k) {
+    const ProjectionSpec& j = reference.projections[k];
+    const Wiring wiring = j.wiring.without_rule();
+    const std::string port = j.port == "ge" ? "g_e" : j.port == "gi" ? "g_i" : j.port;
+    const WiringContext context{profile, o, fmt::format("{} -> {} {}", report_name(j.source), report_name(j.target), port),
+                                hw_dt, units.at(j.target), reference.population(j.source).size,
+                                reference.population(j.target).size, &mapped.projections[k].wiring};
+    const bool twinned = visit_twinned_wiring(wiring, [&]<class C>() {
+      groups.push_back(WiringTwins<C>::fixed(wiring.connectivity<C>(), context));
+      f.spec.add(ProjectionSpec{j.source, j.target, j.port, groups.back().wiring});
+    });
+    if (!twinned)
+      fail_parameter("projection {} -> {}: its connectivity '{}' has no fixed-point twin", j.source, j.target,
+                     wiring.name());
+  }
 
-  const double ei_units = double(e.excitatory_to_inhibitory) * g_unit;
-  auto ei = quantise_group("excitatory -> inhibitory g_e", std::span<const double>(&ei_units, 1), g_unit, o.weight_bits,
-                           o.rounding);
-  ei.report.worst_case_step_input = std::abs(fixed::synaptic_input(ei.mantissas[0], ei.exponent));
-  f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
-
-  const double ie_units = double(e.inhibitory_to_excitatory) * g_unit;
-  auto ie = quantise_group("inhibitory -> excitatory g_i", std::span<const double>(&ie_units, 1), g_unit, o.weight_bits,
-                           o.rounding);
-  ie.report.worst_case_step_input =
-      column_worst_case(std::vector<std::int32_t>(cols - 1, ie.mantissas[0]), ie.exponent, cols - 1, 1);
-  f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
-
-  for (auto* g : {&input, &ei, &ie}) {
-    g->report.unit = "leak conductances per step";
-    if (g->report.worst_case_step_input > report.accumulator_limit)
+  for (FixedGroup& g : groups) {
+    g.report.unit = "leak conductances per step";
+    if (g.report.worst_case_step_input > report.accumulator_limit)
       report.notes.push_back(fmt::format("{}: if every source fired in one step the input ({} units) would wrap the "
-                                         "{}-bit accumulator", g->report.name, g->report.worst_case_step_input,
+                                         "{}-bit accumulator", g.report.name, g.report.worst_case_step_input,
                                          accumulator_bits));
-    if (g->report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g->report.name, g->report.clipped));
-    report.groups.push_back(g->report);
+    if (g.report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g.report.name, g.report.clipped));
+    report.groups.push_back(g.report);
   }
   report.notes.push_back(fmt::format("the reference's {} ms Euler step runs {} times per {} ms hardware step; input "
                                      "arrives at hardware steps, spikes are tested once per hardware step",
-                                     e.dt_ms, substeps, mapped.dt_ms));
+                                     reference_dt, substeps, hw_dt));
   return f;
+}
+
+// --- The fixed-point conductance twins (twins.hpp).
+
+FixedTwin<FixedConductanceCompartment::Parameters> Twins<models::LifCondAdaptive>::fixed_conductance(
+    const Parameters& x, const PopulationSpec& population, const FixedContext& c,
+    ConductancePopulationQuantisation& report) {
+  PopulationSource exc{x.e_rest_mv, x.e_exc_mv, x.e_inh_mv, x.v_reset_mv, x.v_init_mv, x.tau_m_ms,
+                       x.tau_ge_ms, x.tau_gi_ms, x.refractory_ms, x.conductances, {}, 0};
+  const auto* theta = population.find_values("theta");
+  for (std::size_t i = 0; i < population.size; ++i)
+    exc.thresholds_mv.push_back(x.v_thresh_mv - x.theta_offset_mv +
+                                (theta ? theta->values[i] : double(static_cast<float>(x.theta_init_mv))));
+  // The timer: a spike needs more steps than this since the last one.
+  exc.holdoff_steps = static_cast<std::int32_t>(std::floor(x.timer_threshold_ms / (x.timer_rate * c.hw_dt_ms) + 1e-9));
+  FixedTwin<FixedConductanceCompartment::Parameters> twin;
+  quantise_population(exc, c, twin.parameters, report);
+  twin.units_per_weight = std::ldexp(1.0, kConductanceShift);
+  return twin;
+}
+
+FixedTwin<FixedConductanceCompartment::Parameters> Twins<models::LifCond>::fixed_conductance(
+    const Parameters& y, const PopulationSpec&, const FixedContext& c, ConductancePopulationQuantisation& report) {
+  const PopulationSource inh{y.e_rest_mv, y.e_exc_mv, y.e_inh_mv, y.v_reset_mv, y.v_init_mv, y.tau_m_ms,
+                             y.tau_ge_ms, y.tau_gi_ms, y.refractory_ms, y.conductances, {y.v_thresh_mv}, 0};
+  FixedTwin<FixedConductanceCompartment::Parameters> twin;
+  quantise_population(inh, c, twin.parameters, report);
+  twin.units_per_weight = std::ldexp(1.0, kConductanceShift);
+  return twin;
 }
 
 nlohmann::json ConductanceQuantisationReport::to_json() const {

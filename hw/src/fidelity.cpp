@@ -107,13 +107,17 @@ CountComparison compare_counts(std::string reference, const std::vector<std::vec
 FidelityReport measure_fidelity(const ExpertForms& expert, std::span<const std::vector<float>> rates,
                                 const PresentationSchedule& schedule, std::uint64_t seed,
                                 std::span<const std::int32_t> labels) {
-  const auto spikes = poisson_presentations(rates, schedule, expert.reference.dt_ms, seed);
-  const auto other_draw = poisson_presentations(rates, schedule, expert.reference.dt_ms, seed + 1);
-  const auto conductance = run_presentations(expert, Backend::FloatConductance, spikes, rates.size(), schedule);
-  const auto again = run_presentations(expert, Backend::FloatConductance, other_draw, rates.size(), schedule);
-  const auto current = run_presentations(expert, Backend::FloatCurrent, spikes, rates.size(), schedule);
-  const auto current_again = run_presentations(expert, Backend::FloatCurrent, other_draw, rates.size(), schedule);
-  const auto fixed = run_presentations(expert, Backend::FixedCurrent, spikes, rates.size(), schedule);
+  const double dt = expert.dt_ms(Backend::FloatConductance);
+  const auto spikes = poisson_presentations(rates, schedule, dt, seed);
+  const auto other_draw = poisson_presentations(rates, schedule, dt, seed + 1);
+  const auto run = [&](Backend backend, const auto& input) {
+    return run_presentations(expert.spec(backend), input, rates.size(), schedule);
+  };
+  const auto conductance = run(Backend::FloatConductance, spikes);
+  const auto again = run(Backend::FloatConductance, other_draw);
+  const auto current = run(Backend::FloatCurrent, spikes);
+  const auto current_again = run(Backend::FloatCurrent, other_draw);
+  const auto fixed = run(Backend::FixedCurrent, spikes);
   const auto& c = conductance.excitatory_counts;
   FidelityReport r;
   r.presentations = rates.size();
@@ -124,7 +128,7 @@ FidelityReport measure_fidelity(const ExpertForms& expert, std::span<const std::
   r.current_noise_floor = compare_counts("float_current", current.excitatory_counts, "float_current'",
                                          current_again.excitatory_counts, labels);
   if (expert.fixed_conductance) {
-    const auto fixed_conductance = run_presentations(expert, Backend::FixedConductance, spikes, rates.size(), schedule);
+    const auto fixed_conductance = run(Backend::FixedConductance, spikes);
     r.conductance_quantisation = compare_counts("float_conductance", c, "fixed_conductance",
                                                 fixed_conductance.excitatory_counts, labels);
   }

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "neuroshard/core/error.hpp"
-#include "neuroshard/hw/current_mapping.hpp"
+#include "form_rewrite.hpp"
 
 namespace neuroshard::hw {
 
@@ -88,17 +88,29 @@ std::size_t NetworkGraph::add_all_but_self(std::string group, std::size_t source
   }));
 }
 
-NetworkGraph expert_graph(const CurrentExpert& e, int weight_bits, std::vector<std::int32_t> threshold_ids) {
+NetworkGraph expert_graph(const NetworkSpec& mapped, std::string name, int weight_bits,
+                          std::vector<std::int32_t> threshold_ids) {
   NetworkGraph g;
-  g.name = e.name;
-  const auto input = g.add_population({"input", e.inputs(), true, {}});
-  const auto exc = g.add_population({"exc", e.excitatory_size(), false, std::move(threshold_ids)});
-  const auto inh = g.add_population({"inh", e.excitatory_size(), false, {}});
-  const std::int32_t* d = e.input_delay_steps.data();
-  const bool delays = std::any_of(d, d + e.input_delay_steps.size(), [](std::int32_t x) { return x > 0; });
-  g.add_dense("input -> excitatory", input, exc, {weight_bits, false, delays, false});
-  g.add_one_to_one("excitatory -> inhibitory", exc, inh, {weight_bits, false, false, false});
-  g.add_all_but_self("inhibitory -> excitatory", inh, exc, {weight_bits, false, false, false});
+  g.name = std::move(name);
+  for (const PopulationSpec& p : mapped.populations)
+    g.add_population({p.name, p.size, is_source(mapped, p.name), p.name == "exc" ? std::move(threshold_ids)
+                                                                                  : std::vector<std::int32_t>{}});
+  for (const ProjectionSpec& j : mapped.projections) {
+    const std::string group = fmt::format("{} -> {}", report_name(j.source), report_name(j.target));
+    const std::size_t source = g.population_index(j.source), target = g.population_index(j.target);
+    if (j.wiring.is<models::Dense>()) {
+      const Eigen::MatrixXf d = dense_delays_ms(j.wiring.connectivity<models::Dense>());
+      const bool delays = (d.array() > 0.f).any();
+      g.add_dense(group, source, target, {weight_bits, false, delays, false});
+    } else if (j.wiring.is<models::OneToOne>()) {
+      g.add_one_to_one(group, source, target, {weight_bits, false, false, false});
+    } else if (j.wiring.is<models::AllToAllButSelf>()) {
+      g.add_all_but_self(group, source, target, {weight_bits, false, false, false});
+    } else {
+      fail_parameter("expert_graph: projection {} -> {} has connectivity '{}', not one of a float-current form",
+                     j.source, j.target, j.wiring.name());
+    }
+  }
   return g;
 }
 

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "neuroshard/core/partition.hpp"
+#include "neuroshard/core/monitor.hpp"
 #include "neuroshard/core/random.hpp"
 
 namespace neuroshard::hw {
@@ -28,14 +29,19 @@ std::vector<models::SpikeListSource::Spike> poisson_presentations(std::span<cons
   return spikes;
 }
 
-PresentationRun run_presentations(const ExpertForms& expert, Backend backend,
-                                  std::span<const models::SpikeListSource::Spike> spikes, std::size_t presentations,
-                                  const PresentationSchedule& schedule, const OperationCounting* counting) {
-  Partition partition({.dt_ms = expert.dt_ms(backend), .seed = 0});
-  auto& input = partition.add_population<models::SpikeListSource>(
-      "input", expert.reference.inputs(), {std::vector<models::SpikeListSource::Spike>(spikes.begin(), spikes.end())});
-  const ExpertPopulations populations = build_expert(partition, input, expert, backend);
-  auto& counts = partition.monitor_spike_counts(populations.excitatory);
+PresentationRun run_presentations(const NetworkSpec& form, std::span<const models::SpikeListSource::Spike> spikes,
+                                  std::size_t presentations, const PresentationSchedule& schedule,
+                                  const OperationCounting* counting) {
+  NetworkSpec spec = form;
+  spec.partition = {.dt_ms = form.partition.dt_ms, .seed = 0};
+  PopulationSpec& input = spec.population("input");
+  input.model = ModelSpec::of<models::SpikeListSource>(
+      {std::vector<models::SpikeListSource::Spike>(spikes.begin(), spikes.end())});
+  input.values.clear();
+  spec.monitors.clear();
+  const std::size_t counted = spec.monitor({MonitorKind::SpikeCounts, "exc"});
+  Partition partition(spec);
+  auto& counts = partition.monitor_as<SpikeCountMonitor>(counted);
   std::optional<OperationCounter> counter;
   if (counting)
     counter.emplace(partition, counting->graph, counting->allocation, counting->partition_index, counting->profile);

@@ -5,6 +5,8 @@
 
 #include "neuroshard/core/error.hpp"
 #include "neuroshard/hw/fixed_arithmetic.hpp"
+#include "neuroshard/hw/twins.hpp"
+#include "form_rewrite.hpp"
 
 namespace neuroshard::hw {
 
@@ -107,6 +109,68 @@ QuantisedDense quantise_dense(std::string name, const Eigen::MatrixXf& weights, 
       fail_parameter("input delay of {} steps exceeds the profile's {} axon-delay steps", delay_steps.data()[k],
                      profile.neurons.max_axon_delay_steps);
   return d;
+}
+
+// --- The integer twins of the wirings (twins.hpp): one synapse group each, in the target's units.
+
+namespace {
+
+std::int64_t largest_input(const QuantisedGroup& g) {
+  const auto largest = *std::max_element(g.mantissas.begin(), g.mantissas.end(),
+                                         [](auto a, auto b) { return std::abs(a) < std::abs(b); });
+  return std::max<std::int64_t>(1, std::abs(fixed::synaptic_input(largest, g.exponent)));
+}
+
+// One weight for the whole group.
+QuantisedGroup single_weight_group(float weight, const WiringContext& c) {
+  const double units = double(weight) * c.units_per_weight;
+  return quantise_group(c.name, std::span<const double>(&units, 1), c.units_per_weight, c.options.weight_bits,
+                        c.options.rounding);
+}
+
+template <class C>
+double delay_of(const C& own, const WiringContext& c) {
+  return c.delays ? c.delays->connectivity<C>().delay_ms : own.delay_ms;
+}
+
+}  // namespace
+
+double WiringTwins<models::Dense>::largest_weight(const models::Dense& c) {
+  double largest = 0;
+  for (Eigen::Index k = 0; k < c.weights.size(); ++k) largest = std::max(largest, std::abs(double(c.weights.data()[k])));
+  return largest;
+}
+
+FixedGroup WiringTwins<models::Dense>::fixed(const models::Dense& dense, const WiringContext& c) {
+  const Eigen::MatrixXf delays_ms = dense_delays_ms(c.delays ? c.delays->connectivity<models::Dense>() : dense);
+  if (delays_ms.rows() != dense.weights.rows() || delays_ms.cols() != dense.weights.cols())
+    fail_parameter("{}: the delays are {}x{}, the weights {}x{}", c.name, delays_ms.rows(), delays_ms.cols(),
+                   dense.weights.rows(), dense.weights.cols());
+  auto [synapses, group] =
+      quantise_dense(c.name, dense.weights, c.units_per_weight, whole_steps(delays_ms, c.hw_dt_ms), c.profile, c.options);
+  return {Wiring::of(std::move(synapses)), group.report, largest_input(group)};
+}
+
+double WiringTwins<models::OneToOne>::largest_weight(const models::OneToOne& c) { return double(std::abs(c.weight)); }
+
+FixedGroup WiringTwins<models::OneToOne>::fixed(const models::OneToOne& one, const WiringContext& c) {
+  QuantisedGroup g = single_weight_group(one.weight, c);
+  g.report.worst_case_step_input = std::abs(fixed::synaptic_input(g.mantissas[0], g.exponent));
+  return {Wiring::of(FixedOneToOne{g.mantissas[0], g.exponent, whole_steps(delay_of(one, c), c.hw_dt_ms)}), g.report,
+          largest_input(g)};
+}
+
+double WiringTwins<models::AllToAllButSelf>::largest_weight(const models::AllToAllButSelf& c) {
+  return double(std::abs(c.weight));
+}
+
+FixedGroup WiringTwins<models::AllToAllButSelf>::fixed(const models::AllToAllButSelf& all, const WiringContext& c) {
+  QuantisedGroup g = single_weight_group(all.weight, c);
+  // Every target but one's own receives from all the other sources.
+  const std::size_t others = c.source_size - 1;
+  g.report.worst_case_step_input = column_worst_case(std::vector<std::int32_t>(others, g.mantissas[0]), g.exponent, others, 1);
+  return {Wiring::of(FixedAllToAllButSelf{g.mantissas[0], g.exponent, whole_steps(delay_of(all, c), c.hw_dt_ms)}),
+          g.report, largest_input(g)};
 }
 
 }  // namespace neuroshard::hw

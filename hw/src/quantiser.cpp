@@ -8,6 +8,8 @@
 
 #include "neuroshard/hw/fixed_arithmetic.hpp"
 #include "neuroshard/hw/threshold_clustering.hpp"
+#include "form_rewrite.hpp"
+#include "neuroshard/hw/twins.hpp"
 #include "quantisation_common.hpp"
 
 namespace neuroshard::hw {
@@ -134,100 +136,111 @@ std::int64_t round_weight(double x, WeightRounding rounding) {
   return std::llround(x);
 }
 
-FixedExpert quantise(const CurrentExpert& c, const ResourceProfile& profile, const QuantiserOptions& o,
-                     std::span<const std::int32_t> excitatory_core) {
+FixedForm quantise(const NetworkSpec& mapped, const ResourceProfile& profile, const QuantiserOptions& o,
+                   const PopulationCores& cores) {
   require_weight_bits(profile, o);
-  if (!excitatory_core.empty() && excitatory_core.size() != c.excitatory_size())
-    fail_parameter("excitatory_core has {} entries, expected {} (one per excitatory neuron)", excitatory_core.size(),
-                   c.excitatory_size());
-  FixedExpert f;
-  f.name = c.name;
-  f.dt_ms = c.dt_ms;
+  for (const auto& [name, core_of] : cores)
+    if (core_of.size() != mapped.population(name).size)
+      fail_parameter("the cores of population '{}' are {} entries, expected {} (one per neuron)", name, core_of.size(),
+                     mapped.population(name).size);
+  FixedForm f;
   QuantisationReport& report = f.report;
   report.options = o;
   report.accumulator_limit = (std::int64_t{1} << (profile.neurons.dendritic_accumulator_bits - 1)) - 1;
-  const double weight_field = std::min<double>(double(report.accumulator_limit),
-                                               kMantissaMagnitude * std::ldexp(1.0, fixed::kActivationShift + fixed::kWeightExponentMax));
-  const bool pow2 = profile.neurons.v_min_power_of_two;
+  const double dt = mapped.partition.dt_ms;
 
-  const auto& ce = c.excitatory;
-  const auto& ci = c.inhibitory;
-  double max_input = 0;
-  for (Eigen::Index k = 0; k < c.input_weights.size(); ++k) max_input = std::max(max_input, std::abs(double(c.input_weights.data()[k])));
-  const double max_exc_in = std::max(max_input, double(std::abs(c.inhibitory_to_excitatory)));
-  const double max_threshold_e = *std::max_element(ce.thresholds.begin(), ce.thresholds.end());
-  const double max_threshold_i = *std::max_element(ci.thresholds.begin(), ci.thresholds.end());
-  const double threshold_field = double(fixed::kThresholdMantissaMax) * (1 << fixed::kThresholdShift);
-  const double bias_field = fixed::kBiasMantissaMax * std::ldexp(1.0, fixed::kBiasExponentMax);
+  // Network level: the largest weight into each population (its scale must hold it).
+  std::map<std::string, double, std::less<>> largest;
+  for (const ProjectionSpec& j : mapped.projections) {
+    double w = 0;
+    visit_twinned_wiring(j.wiring, [&]<class C>() { w = WiringTwins<C>::largest_weight(j.wiring.connectivity<C>()); });
+    largest[j.target] = std::max(largest[j.target], w);
+  }
 
-  PopulationQuantisation pe, pi;
-  pe.name = "excitatory";
-  pi.name = "inhibitory";
-  pe.scale_per_mv = choose_scale({{"the largest threshold", safe_ratio(threshold_field, max_threshold_e)},
-                                  {"v_min", safe_ratio(fixed::kStateMax, std::abs(ce.v_min))},
-                                  {"v_init", safe_ratio(fixed::kStateMax, std::abs(ce.v_init))},
-                                  {"the bias", safe_ratio(bias_field, std::abs(ce.bias))},
-                                  {"the largest weight", safe_ratio(weight_field, max_exc_in)}},
-                                 ce.v_min, pow2, pe.scale_reason);
-  pi.scale_per_mv = choose_scale({{"the largest threshold", safe_ratio(threshold_field, max_threshold_i)},
-                                  {"v_min", safe_ratio(fixed::kStateMax, std::abs(ci.v_min))},
-                                  {"v_init", safe_ratio(fixed::kStateMax, std::abs(ci.v_init))},
-                                  {"the bias", safe_ratio(bias_field, std::abs(ci.bias))},
-                                  {"the largest weight", safe_ratio(weight_field, std::abs(c.excitatory_to_inhibitory))}},
-                                 ci.v_min, pow2, pi.scale_reason);
-
-  const auto population = [&](const FloatCompartment::Parameters& src, PopulationQuantisation& r,
-                              FixedCompartment::Parameters& p, std::span<const std::int32_t> cores) {
-    quantise_decays(src.du, src.dv, p, r);
-    quantise_bias(src.bias, r.scale_per_mv, p, r);
-    quantise_floor(src.v_min, src.v_init, r.scale_per_mv, pow2, p, r);
-    quantise_thresholds(src.thresholds, r.scale_per_mv, profile, o.thresholds, cores, p, r);
-    p.refractory_steps = src.refractory_steps;
-    p.holdoff_steps = src.holdoff_steps;
-    p.accumulator_bits = int(profile.neurons.dendritic_accumulator_bits);
-    if (src.holdoff_steps > 0 && !profile.neurons.programmable_neurons)
-      fail_parameter("population '{}': a hold-off needs programmable neurons, profile '{}' has none", r.name, profile.name);
-    if (src.refractory_steps > profile.neurons.max_refractory_steps)
-      fail_parameter("population '{}': refractory hold of {} steps exceeds the profile's {}", r.name,
-                     src.refractory_steps, profile.neurons.max_refractory_steps);
-  };
-  population(ce, pe, f.excitatory, excitatory_core);
-  population(ci, pi, f.inhibitory, {});
+  // Populations, model by model.
+  f.spec = empty_form(mapped, dt);
+  std::map<std::string, double, std::less<>> units;
+  for (const PopulationSpec& p : mapped.populations) {
+    const auto core = cores.find(p.name);
+    const FixedContext context{profile, o, report_name(p.name), mapped.partition.dt_ms, dt, 1,
+                               largest.contains(p.name) ? largest.at(p.name) : 0.0,
+                               core == cores.end() ? std::span<const std::int32_t>() : std::span(core->second)};
+    visit_twinned_model(p.model, [&]<class M>() {
+      if constexpr (requires { typename Twins<M>::Fixed; }) {
+        PopulationQuantisation r;
+        r.name = context.name;
+        auto twin = Twins<M>::fixed(p.model.parameters<M>(), p, context, r);
+        f.spec.add(PopulationSpec{p.name, p.size, ModelSpec::of<typename Twins<M>::Fixed>(twin.parameters)});
+        units[p.name] = twin.units_per_weight;
+        report.populations.push_back(std::move(r));
+      }
+    });
+    if (!units.contains(p.name)) keep_source(mapped, p, "fixed-point", f.spec);
+  }
 
   // Synapse groups, each in its target's scale.
-  const std::size_t cols = c.excitatory_size();
-  auto [input_synapses, input] =
-      quantise_dense("input -> excitatory", c.input_weights, pe.scale_per_mv, c.input_delay_steps, profile, o);
-  f.input = std::move(input_synapses);
+  std::vector<FixedGroup> groups;
+  for (const ProjectionSpec& j : mapped.projections) {
+    const WiringContext context{profile, o, fmt::format("{} -> {}", report_name(j.source), report_name(j.target)), dt,
+                                units.at(j.target), mapped.population(j.source).size, mapped.population(j.target).size};
+    const bool twinned = visit_twinned_wiring(j.wiring, [&]<class C>() {
+      groups.push_back(WiringTwins<C>::fixed(j.wiring.connectivity<C>(), context));
+      f.spec.add(ProjectionSpec{j.source, j.target, j.port, groups.back().wiring});
+    });
+    if (!twinned)
+      fail_parameter("projection {} -> {}: its connectivity '{}' has no fixed-point twin", j.source, j.target,
+                     j.wiring.name());
+  }
 
-  const double ei_units = double(c.excitatory_to_inhibitory) * pi.scale_per_mv;
-  auto ei = quantise_group("excitatory -> inhibitory", std::span<const double>(&ei_units, 1), pi.scale_per_mv,
-                           o.weight_bits, o.rounding);
-  ei.report.worst_case_step_input = std::abs(fixed::synaptic_input(ei.mantissas[0], ei.exponent));
-  f.excitatory_to_inhibitory = {ei.mantissas[0], ei.exponent, 0};
-
-  const double ie_units = double(c.inhibitory_to_excitatory) * pe.scale_per_mv;
-  auto ie = quantise_group("inhibitory -> excitatory", std::span<const double>(&ie_units, 1), pe.scale_per_mv,
-                           o.weight_bits, o.rounding);
-  ie.report.worst_case_step_input =
-      column_worst_case(std::vector<std::int32_t>(cols - 1, ie.mantissas[0]), ie.exponent, cols - 1, 1);
-  f.inhibitory_to_excitatory = {ie.mantissas[0], ie.exponent, 0};
-
-  for (auto* g : {&input, &ei, &ie}) {
-    if (g->report.worst_case_step_input > report.accumulator_limit) {
-      const std::int64_t largest = std::max<std::int64_t>(1, std::abs(fixed::synaptic_input(
-          *std::max_element(g->mantissas.begin(), g->mantissas.end(), [](auto a, auto b) { return std::abs(a) < std::abs(b); }),
-          g->exponent)));
+  for (const FixedGroup& g : groups) {
+    if (g.report.worst_case_step_input > report.accumulator_limit)
       report.notes.push_back(fmt::format("{}: if every source fired in one step the input ({} units) would wrap the "
                                          "{}-bit accumulator; it cannot wrap with fewer than {} of the largest weight "
-                                         "arriving together", g->report.name, g->report.worst_case_step_input,
-                                         profile.neurons.dendritic_accumulator_bits, report.accumulator_limit / largest + 1));
-    }
-    if (g->report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g->report.name, g->report.clipped));
-    report.groups.push_back(g->report);
+                                         "arriving together", g.report.name, g.report.worst_case_step_input,
+                                         profile.neurons.dendritic_accumulator_bits,
+                                         report.accumulator_limit / g.largest_input + 1));
+    if (g.report.clipped) report.notes.push_back(fmt::format("{}: {} weights clipped", g.report.name, g.report.clipped));
+    report.groups.push_back(g.report);
   }
-  report.populations = {pe, pi};
   return f;
+}
+
+// --- The fixed twin of the float compartment (twins.hpp).
+
+FixedTwin<FixedCompartment::Parameters> Twins<FloatCompartment>::fixed(const Parameters& src, const PopulationSpec&,
+                                                                       const FixedContext& c,
+                                                                       PopulationQuantisation& r) {
+  const auto& profile = c.profile;
+  const auto accumulator_limit = (std::int64_t{1} << (profile.neurons.dendritic_accumulator_bits - 1)) - 1;
+  const double weight_field = std::min<double>(double(accumulator_limit),
+                                               kMantissaMagnitude * std::ldexp(1.0, fixed::kActivationShift + fixed::kWeightExponentMax));
+  const bool pow2 = profile.neurons.v_min_power_of_two;
+  const double max_threshold = *std::max_element(src.thresholds.begin(), src.thresholds.end());
+  const double threshold_field = double(fixed::kThresholdMantissaMax) * (1 << fixed::kThresholdShift);
+  const double bias_field = fixed::kBiasMantissaMax * std::ldexp(1.0, fixed::kBiasExponentMax);
+  r.scale_per_mv = choose_scale({{"the largest threshold", safe_ratio(threshold_field, max_threshold)},
+                                 {"v_min", safe_ratio(fixed::kStateMax, std::abs(src.v_min))},
+                                 {"v_init", safe_ratio(fixed::kStateMax, std::abs(src.v_init))},
+                                 {"the bias", safe_ratio(bias_field, std::abs(src.bias))},
+                                 {"the largest weight", safe_ratio(weight_field, c.max_incoming_weight)}},
+                                src.v_min, pow2, r.scale_reason);
+
+  FixedTwin<FixedCompartment::Parameters> twin;
+  auto& p = twin.parameters;
+  quantise_decays(src.du, src.dv, p, r);
+  quantise_bias(src.bias, r.scale_per_mv, p, r);
+  quantise_floor(src.v_min, src.v_init, r.scale_per_mv, pow2, p, r);
+  quantise_thresholds(src.thresholds, r.scale_per_mv, profile, c.options.thresholds, c.cores, p, r);
+  p.refractory_steps = src.refractory_steps;
+  p.holdoff_steps = src.holdoff_steps;
+  p.accumulator_bits = int(profile.neurons.dendritic_accumulator_bits);
+  if (src.holdoff_steps > 0 && !profile.neurons.programmable_neurons)
+    fail_parameter("population '{}': a hold-off needs programmable neurons, profile '{}' has none", r.name, profile.name);
+  if (src.refractory_steps > profile.neurons.max_refractory_steps)
+    fail_parameter("population '{}': refractory hold of {} steps exceeds the profile's {}", r.name,
+                   src.refractory_steps, profile.neurons.max_refractory_steps);
+  twin.units_per_weight = r.scale_per_mv;
+  return twin;
 }
 
 nlohmann::json GroupQuantisation::to_json() const {

@@ -26,8 +26,8 @@ hw::ResourceProfile resolve_profile(const std::string& name_or_file) {
 
 // A trained expert as the hardware layer receives it: as it answers queries (the configuration's
 // test-time variant applied), with the configuration's neurons and connections.
-hw::ExpertNetwork hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
-  return hw::expert_network(ensemble::answering_spec(config, model), fmt::format("expert-{:04d}", model.block));
+hw::NamedExpert hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
+  return {fmt::format("expert-{:04d}", model.block), ensemble::answering_spec(config, model)};
 }
 
 hw::CompileOptions compile_options(int weight_bits, const std::string& thresholds, const std::string& placement) {
@@ -87,7 +87,7 @@ void bind_hw(py::module_& m) {
       [](const std::vector<ensemble::ExpertModel>& experts, const ensemble::ExpertConfig& config,
          const std::string& profile, int weight_bits, const std::string& thresholds, const std::string& placement) {
         if (experts.empty()) fail_parameter("compile: experts is empty, expected at least one trained expert");
-        std::vector<hw::ExpertNetwork> networks;
+        std::vector<hw::NamedExpert> networks;
         for (const auto& expert : experts) networks.push_back(hardware_expert(config, expert));
         const hw::ResourceProfile chip = resolve_profile(profile);
         const hw::CompileOptions options = compile_options(weight_bits, thresholds, placement);

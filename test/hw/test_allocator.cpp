@@ -9,6 +9,8 @@
 #include "neuroshard/hw/placement.hpp"
 #include "neuroshard/hw/synapse_memory.hpp"
 
+#include "../support/hw_forms.hpp"
+
 using namespace neuroshard;
 using namespace neuroshard::hw;
 
@@ -189,11 +191,11 @@ TEST(Allocator, OneExpertOnLoihi1AndLoihi2) {
   // The expert's structure: 784 inputs -> 400 dense (8-bit weights, 6-bit delays), one-to-one
   // to 400 inhibitory, all-but-self back. Worked out per core (docs/hardware.md): 6 excitatory
   // cores would need 1,057,408 bits > 1,048,576; 7 need at most 858,880.
-  CurrentExpert c;
-  c.name = "expert";
+  test_support::CurrentParts c;
+  c.dt_ms = 0.2;
   c.input_weights = Eigen::MatrixXf::Constant(784, 400, 0.1f);
   c.input_delay_steps = IntMatrix::Constant(784, 400, 7);
-  const NetworkGraph g = expert_graph(c, 8);
+  const NetworkGraph g = expert_graph(test_support::current_spec(c), "expert", 8);
   const Allocation one = allocate_one(g, builtin_profile("loihi1"));
   const auto& exc = split_of(one, "exc");
   ASSERT_EQ(exc.cores.size(), 7u);

@@ -12,6 +12,7 @@
 #include "neuroshard/hw/compile.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using namespace neuroshard::hw;
@@ -19,8 +20,8 @@ using namespace neuroshard::hw;
 namespace {
 
 // Full-size synthetic experts (784 -> 400) from random smooth patterns.
-std::vector<ExpertNetwork> experts(std::size_t count) {
-  std::vector<ExpertNetwork> out;
+std::vector<NamedExpert> experts(std::size_t count) {
+  std::vector<NamedExpert> out;
   for (std::size_t e = 0; e < count; ++e) {
     RandomStream rng(11, {e});
     std::vector<std::vector<float>> prototypes(25, std::vector<float>(784));
@@ -31,7 +32,7 @@ std::vector<ExpertNetwork> experts(std::size_t count) {
     }
     SyntheticExpertOptions o;
     o.seed = 100 + e;
-    out.push_back(synthetic_expert(test_support::hw_expert_shape(), prototypes, o));
+    out.push_back(test_support::named_expert(synthetic_expert(test_support::hw_expert_shape(), prototypes, o)));
     out.back().name = "expert" + std::to_string(e);
   }
   return out;
@@ -57,7 +58,7 @@ TEST(Compile, TwoExpertsOnLoihi1) {
   EXPECT_EQ(report.allocation.cores.size(), 16u);
   EXPECT_EQ(report.allocation.chips, 1);
   EXPECT_EQ(report.allocation.partitions[1].populations[1].limit, "synapse_memory_bits");
-  const auto& fixed = report.experts[0].forms.fixed;
+  const auto fixed = test_support::fixed_parts(report.experts[0].forms.fixed);
   EXPECT_EQ(fixed.dt_ms, 0.2);
   EXPECT_FALSE(fixed.report.populations[0].thresholds.representable);  // 8 per core of 58
   EXPECT_LE(fixed.report.populations[0].thresholds.max_abs_error_mv, 0.5);
@@ -99,7 +100,7 @@ TEST(Compile, Loihi2KeepsTheTimerAndEveryTheta) {
   const auto nets = experts(1);
   const HardwareReport report = compile(nets, builtin_profile("loihi2"));
   EXPECT_EQ(report.allocation.cores.size(), 5u);  // 4 excitatory + 1 inhibitory
-  const auto& fixed = report.experts[0].forms.fixed;
+  const auto fixed = test_support::fixed_parts(report.experts[0].forms.fixed);
   EXPECT_EQ(fixed.excitatory.holdoff_steps, 250);
   EXPECT_TRUE(fixed.report.populations[0].thresholds.representable);
 }
@@ -140,10 +141,10 @@ TEST(Compile, NordlandExpertEnergyPerQuery) {
       mean_rate += v / 4.0 / (784.0 * 10);
     }
   }
-  const ExpertNetwork expert = synthetic_expert(test_support::hw_expert_shape(), prototypes);
+  const NamedExpert expert = test_support::named_expert(synthetic_expert(test_support::hw_expert_shape(), prototypes));
   CompileOptions options;
   options.mapping.mean_input_rate_hz = mean_rate;
-  HardwareReport report = compile(std::span<const ExpertNetwork>(&expert, 1), builtin_profile("loihi1"), options);
+  HardwareReport report = compile(std::span<const NamedExpert>(&expert, 1), builtin_profile("loihi1"), options);
   const CostReport& cost = measure_queries(report, rates);
   std::printf("%s\n", cost.to_table().c_str());
   EXPECT_EQ(cost.counts.steps, 10u * 2500u);
@@ -158,10 +159,10 @@ TEST(Compile, NordlandExpertEnergyPerQuery) {
 // An ensemble of 108 experts (2700 places of 25): the placement reported in docs/hardware.md.
 TEST(Compile, EnsembleOf108ExpertsOnChips) {
   const auto nets = experts(1);
-  const CurrentExpert current = map_to_current(nets[0], builtin_profile("loihi1"));
+  const CurrentForm current = map_to_current(nets[0].spec, builtin_profile("loihi1"));
   std::vector<NetworkGraph> graphs;
   for (std::size_t e = 0; e < 108; ++e) {
-    graphs.push_back(expert_graph(current, 8));
+    graphs.push_back(expert_graph(current.spec, nets[0].name, 8));
     graphs.back().name = "expert" + std::to_string(e);
   }
   const auto spanning = [](const Allocation& a) {

@@ -7,7 +7,7 @@
 #include "neuroshard/core/partition.hpp"
 #include "neuroshard/hw/allocator.hpp"
 #include "neuroshard/hw/energy_model.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/expert_forms.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/operation_counter.hpp"
@@ -15,6 +15,7 @@
 #include "neuroshard/models/spike_list_source.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using namespace neuroshard::hw;
@@ -136,19 +137,19 @@ void expect_counts_match_engine_events(Backend backend, std::uint64_t updates_pe
   o.weight_sum = 8.0;
   ExpertNetwork e = synthetic_expert(test_support::hw_expert_shape(), prototypes, o);
   const ResourceProfile p = builtin_profile("loihi2");
-  ExpertForms forms{e, map_to_current(e, p), {}, {}};
-  forms.fixed = quantise(forms.current, p);
-  forms.fixed_conductance = quantise_conductance(e, forms.current, p);
-  const NetworkGraph g = expert_graph(forms.current, 8);
+  const ExpertForms forms = expert_forms(test_support::named_expert(e), p);
+  const NetworkGraph g = expert_graph(forms.current.spec, e.name, 8);
   const Allocation a = allocate(std::span<const NetworkGraph>(&g, 1), p);
 
   const std::vector<std::vector<float>> rates{std::vector<float>(36, 60.f)};
   const PresentationSchedule schedule{0, 200, 100};
-  const auto spikes = poisson_presentations(rates, schedule, forms.current.dt_ms, 3);
-  Partition partition({.dt_ms = forms.current.dt_ms});
-  auto& input = partition.add_population<models::SpikeListSource>("input", 36, {spikes});
-  const ExpertPopulations pops = build_expert(partition, input, forms, backend);
-  auto& exc_spikes = partition.monitor_spike_counts(pops.excitatory);
+  const double dt = forms.dt_ms(Backend::FloatCurrent);
+  const auto spikes = poisson_presentations(rates, schedule, dt, 3);
+  NetworkSpec spec = forms.spec(backend);
+  spec.partition = {.dt_ms = dt};
+  spec.population("input").model = ModelSpec::of<models::SpikeListSource>({spikes});
+  Partition partition(spec);
+  auto& exc_spikes = partition.monitor_spike_counts(partition.population("exc"));
   OperationCounter counter(partition, g, a, 0, p);
   for (Step s = 0; s < partition.time().steps(300); ++s) {
     partition.step();

@@ -16,6 +16,7 @@
 #include "neuroshard/hw/quantiser.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using namespace neuroshard::hw;
@@ -57,13 +58,13 @@ Measured measure(const std::string& profile_name, std::size_t queries) {
   for (const auto& r : rates)
     for (float v : r) mean_rate += v / double(r.size() * rates.size());
   // The whole compiler: mapping, allocation, then quantisation with each neuron's core known.
-  const ExpertNetwork expert = synthetic_expert(test_support::hw_expert_shape(), prototypes);
+  const NamedExpert expert = test_support::named_expert(synthetic_expert(test_support::hw_expert_shape(), prototypes));
   CompileOptions options;
   options.mapping.mean_input_rate_hz = mean_rate;
-  const HardwareReport report = compile(std::span<const ExpertNetwork>(&expert, 1), builtin_profile(profile_name), options);
+  const HardwareReport report = compile(std::span<const NamedExpert>(&expert, 1), builtin_profile(profile_name), options);
   const ExpertForms& forms = report.experts.front().forms;
   std::vector<std::int32_t> labels;  // synthetic neuron j follows image j mod 25
-  for (std::size_t j = 0; j < forms.reference.excitatory_size(); ++j) labels.push_back(std::int32_t(j % pixels.size()));
+  for (std::size_t j = 0; j < forms.excitatory_size(); ++j) labels.push_back(std::int32_t(j % pixels.size()));
   Measured m{measure_fidelity(forms, rates, {}, 1, labels), forms.fixed.report};
   std::printf("profile %s, %zu Nordland queries, timer: %s\n%s", profile_name.c_str(), queries,
               forms.current.report.timer.c_str(), m.fidelity.to_table().c_str());

@@ -12,7 +12,7 @@
 #include "neuroshard/core/random.hpp"
 #include "neuroshard/hw/conductance_quantiser.hpp"
 #include "neuroshard/hw/current_mapping.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/expert_forms.hpp"
 #include "neuroshard/hw/fixed_conductance_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/presentation.hpp"
@@ -21,6 +21,7 @@
 #include "neuroshard/models/spike_list_source.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using neuroshard::hw::FixedConductanceCompartment;
@@ -283,21 +284,22 @@ TEST(FixedConductance, ExpertAgreesWithTheFloatConductanceModel) {
   const hw::ResourceProfile profile = hw::builtin_profile("loihi2");
   hw::MappingOptions mapping;
   mapping.hw_dt_ms = 0.1;
-  hw::ExpertForms forms{e, hw::map_to_current(e, profile, mapping), {}, {}};
-  forms.fixed_conductance = hw::quantise_conductance(e, forms.current, profile);
-  ASSERT_EQ(forms.fixed_conductance->excitatory.substeps, 1);
+  const NetworkSpec reference = test_support::hw_expert_spec(e);
+  hw::ExpertForms forms{"expert", reference, hw::map_to_current(reference, profile, mapping), {}, {}};
+  forms.fixed_conductance = hw::quantise_conductance(reference, forms.current.spec, profile);
+  ASSERT_EQ(test_support::fixed_parts(*forms.fixed_conductance).excitatory.substeps, 1);
   for (const auto& g : forms.fixed_conductance->report.groups) EXPECT_EQ(g.relative_rms_error, 0.0) << g.name;
 
   const std::vector<std::vector<float>> rates(4, std::vector<float>(36, 120.f));
   const hw::PresentationSchedule schedule{100, 350, 150};
   const auto spikes = hw::poisson_presentations(rates, schedule, e.dt_ms, 5);
-  const auto reference = hw::run_presentations(forms, hw::Backend::FloatConductance, spikes, rates.size(), schedule);
-  const auto fixed = hw::run_presentations(forms, hw::Backend::FixedConductance, spikes, rates.size(), schedule);
+  const auto conductance = hw::run_presentations(forms.spec(hw::Backend::FloatConductance), spikes, rates.size(), schedule);
+  const auto fixed = hw::run_presentations(forms.spec(hw::Backend::FixedConductance), spikes, rates.size(), schedule);
   std::uint32_t total = 0, difference = 0;
   for (std::size_t k = 0; k < rates.size(); ++k)
     for (std::size_t n = 0; n < 12; ++n) {
-      total += reference.excitatory_counts[k][n];
-      difference += std::uint32_t(std::abs(int(reference.excitatory_counts[k][n]) - int(fixed.excitatory_counts[k][n])));
+      total += conductance.excitatory_counts[k][n];
+      difference += std::uint32_t(std::abs(int(conductance.excitatory_counts[k][n]) - int(fixed.excitatory_counts[k][n])));
     }
   std::printf("float conductance %u spikes, fixed conductance differs by %u in per-neuron counts\n", total, difference);
   EXPECT_GT(total, 40u);

@@ -10,6 +10,7 @@
 #include "neuroshard/hw/current_mapping.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using namespace neuroshard::hw;
@@ -28,10 +29,15 @@ ExpertNetwork small_expert() {
   return e;
 }
 
+// The expert's float-current form, read back into its parts.
+test_support::CurrentParts mapped(const ExpertNetwork& e, const ResourceProfile& profile, const MappingOptions& options = {}) {
+  return test_support::current_parts(map_to_current(test_support::hw_expert_spec(e), profile, options));
+}
+
 }  // namespace
 
 TEST(CurrentMapping, MatchesTheHandDerivedParameters) {
-  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 0.0});
+  const test_support::CurrentParts c = mapped(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 0.0});
   // 9.99 ms is 100 steps of 0.1 ms (> 62) but 50 steps of 0.2 ms.
   EXPECT_DOUBLE_EQ(c.dt_ms, 0.2);
   EXPECT_EQ(c.report.max_delay_steps, 50);
@@ -81,7 +87,7 @@ TEST(CurrentMapping, MatchesTheHandDerivedParameters) {
 TEST(CurrentMapping, MeanConductanceStaysInTheLeak) {
   // Mean weight sum (0.85 + 1.75) / 2 = 1.3; at 40 Hz the mean conductance is
   // 40e-3 Hz/ms x 0.1 ms x 1.3 / (1 - 0.9) = 0.052.
-  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 40.0});
+  const test_support::CurrentParts c = mapped(small_expert(), builtin_profile("loihi1"), {.mean_input_rate_hz = 40.0});
   EXPECT_NEAR(c.report.excitatory.mean_conductance, 0.052, 1e-7);  // float weights
   const double f = 1 - 0.001 * 1.052;
   EXPECT_NEAR(c.excitatory.dv, 1 - f * f, 1e-10);
@@ -92,11 +98,11 @@ TEST(CurrentMapping, MeanConductanceStaysInTheLeak) {
   EXPECT_NEAR(c.inhibitory.dv, 1 - 0.99 * 0.99, 1e-12);
   EXPECT_NEAR(c.input_weights(0, 1), 0.1064, 1e-6);
   // Default: mid-grey, 127.5 / 4 Hz.
-  EXPECT_DOUBLE_EQ(map_to_current(small_expert(), builtin_profile("loihi1")).report.mean_input_rate_hz, 31.875);
+  EXPECT_DOUBLE_EQ(mapped(small_expert(), builtin_profile("loihi1")).report.mean_input_rate_hz, 31.875);
 }
 
 TEST(CurrentMapping, ProgrammableNeuronsKeepTheTimer) {
-  const CurrentExpert c = map_to_current(small_expert(), builtin_profile("loihi2"));
+  const test_support::CurrentParts c = mapped(small_expert(), builtin_profile("loihi2"));
   EXPECT_EQ(c.excitatory.refractory_steps, 24);
   EXPECT_EQ(c.excitatory.holdoff_steps, 250);  // spikes need more than 50 ms between them
   EXPECT_NE(c.report.timer.find("hold-off"), std::string::npos);
@@ -104,36 +110,36 @@ TEST(CurrentMapping, ProgrammableNeuronsKeepTheTimer) {
 
 TEST(CurrentMapping, OptionsChangeTheApproximation) {
   const auto loihi1 = builtin_profile("loihi1");
-  EXPECT_THROW(map_to_current(small_expert(), loihi1, {.timer = TimerPolicy::HoldOff}), ParameterError);
+  EXPECT_THROW(mapped(small_expert(), loihi1, {.timer = TimerPolicy::HoldOff}), ParameterError);
 
-  const CurrentExpert dropped = map_to_current(small_expert(), loihi1, {.timer = TimerPolicy::Drop});
+  const test_support::CurrentParts dropped = mapped(small_expert(), loihi1, {.timer = TimerPolicy::Drop});
   EXPECT_EQ(dropped.excitatory.refractory_steps, 24);
   EXPECT_EQ(dropped.excitatory.holdoff_steps, 0);
 
-  const CurrentExpert no_floor = map_to_current(small_expert(), loihi1, {.reversal_floor = false});
+  const test_support::CurrentParts no_floor = mapped(small_expert(), loihi1, {.reversal_floor = false});
   EXPECT_TRUE(std::isinf(no_floor.excitatory.v_min));
   EXPECT_DOUBLE_EQ(no_floor.excitatory.v_init, -40.0);
 
-  const CurrentExpert v_ref = map_to_current(small_expert(), loihi1, {.v_ref_excitatory_mv = -65.0});
+  const test_support::CurrentParts v_ref = mapped(small_expert(), loihi1, {.v_ref_excitatory_mv = -65.0});
   EXPECT_NEAR(v_ref.input_weights(0, 1), 0.001 * 65 * 1.9, 1e-6);
 
   // At the reference step the longest delay does not fit: clipped, and said so.
-  const CurrentExpert fine = map_to_current(small_expert(), loihi1, {.hw_dt_ms = 0.1});
+  const test_support::CurrentParts fine = mapped(small_expert(), loihi1, {.hw_dt_ms = 0.1});
   EXPECT_EQ(fine.report.delays_clipped, 1u);
   EXPECT_EQ(fine.input_delay_steps(0, 1), 62);
   EXPECT_FALSE(fine.report.notes.empty());
   EXPECT_NEAR(fine.excitatory.du, 0.1, 1e-12);
 
-  EXPECT_THROW(map_to_current(small_expert(), loihi1, {.hw_dt_ms = 0.15}), ParameterError);
+  EXPECT_THROW(mapped(small_expert(), loihi1, {.hw_dt_ms = 0.15}), ParameterError);
 }
 
 TEST(CurrentMapping, ValidatesTheDescription) {
   auto e = small_expert();
   e.theta_mv.pop_back();
-  EXPECT_THROW(map_to_current(e, builtin_profile("loihi1")), ParameterError);
+  EXPECT_THROW(mapped(e, builtin_profile("loihi1")), ParameterError);
   e = small_expert();
   e.input_delays_ms.resize(2, 2);
-  EXPECT_THROW(map_to_current(e, builtin_profile("loihi1")), ParameterError);
+  EXPECT_THROW(mapped(e, builtin_profile("loihi1")), ParameterError);
   // Weights are in [0, 1]: infinity, NaN and values above 1 are named with their index.
   using limits = std::numeric_limits<float>;
   for (const auto& [weight, text] :
@@ -141,7 +147,7 @@ TEST(CurrentMapping, ValidatesTheDescription) {
     e = small_expert();
     e.input_weights(1, 0) = weight;
     try {
-      map_to_current(e, builtin_profile("loihi1"));
+      mapped(e, builtin_profile("loihi1"));
       ADD_FAILURE() << "accepted " << text;
     } catch (const ParameterError& error) {
       EXPECT_NE(std::string(error.what()).find(std::string("input_weights(1, 0) = ") + text +
@@ -154,10 +160,10 @@ TEST(CurrentMapping, AShortRefractoryLimitShortensTheHoldAndSaysSo) {
   ResourceProfile short_hold = builtin_profile("loihi1");
   short_hold.neurons.max_refractory_steps = 5;
   // The reference holds for 24 steps and its timer asks for 250: the profile allows only 5.
-  const CurrentExpert c = map_to_current(small_expert(), short_hold);
+  const test_support::CurrentParts c = mapped(small_expert(), short_hold);
   EXPECT_EQ(c.excitatory.refractory_steps, 5);
   EXPECT_NE(c.report.timer.find("refractory hold shortened, to the profile's limit, from 24 to 5 steps"),
             std::string::npos) << c.report.timer;
-  EXPECT_NE(map_to_current(small_expert(), builtin_profile("loihi1")).report.timer.find("stretched from 24 to 63"),
+  EXPECT_NE(mapped(small_expert(), builtin_profile("loihi1")).report.timer.find("stretched from 24 to 63"),
             std::string::npos);
 }

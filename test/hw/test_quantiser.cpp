@@ -9,6 +9,7 @@
 #include "neuroshard/hw/threshold_clustering.hpp"
 
 #include "../support/hw_expert_shape.hpp"
+#include "../support/hw_forms.hpp"
 
 using namespace neuroshard;
 using namespace neuroshard::hw;
@@ -16,8 +17,8 @@ using namespace neuroshard::hw;
 namespace {
 
 // 2 inputs -> 3 excitatory with thresholds 10, 20, 30 mV; weights in mV per step.
-CurrentExpert small_current() {
-  CurrentExpert c;
+test_support::CurrentParts small_current() {
+  test_support::CurrentParts c;
   c.name = "hand";
   c.dt_ms = 0.2;
   c.excitatory.du = 0.25;
@@ -34,6 +35,14 @@ CurrentExpert small_current() {
   return c;
 }
 
+// The hand-made float-current network quantised, read back into its parts.
+test_support::FixedCurrentParts quantised(const test_support::CurrentParts& c, const ResourceProfile& profile,
+                                          const QuantiserOptions& options = {}, std::vector<std::int32_t> cores = {}) {
+  PopulationCores by_population;
+  if (!cores.empty()) by_population["exc"] = std::move(cores);
+  return test_support::fixed_parts(quantise(test_support::current_spec(c), profile, options, by_population));
+}
+
 ResourceProfile unlimited_thresholds() {
   ResourceProfile p = builtin_profile("loihi1");
   p.core.threshold_configurations = 0;
@@ -43,7 +52,7 @@ ResourceProfile unlimited_thresholds() {
 }  // namespace
 
 TEST(Quantiser, ScaleDecaysThresholdsAndWeightsByHand) {
-  const FixedExpert f = quantise(small_current(), unlimited_thresholds());
+  const test_support::FixedCurrentParts f = quantised(small_current(), unlimited_thresholds());
   const auto& pe = f.report.populations[0];
   // The largest threshold (30 mV) takes the largest mantissa: S = 131071 * 64 / 30 units per mV.
   const double S = 131071.0 * 64.0 / 30.0;
@@ -78,19 +87,19 @@ TEST(Quantiser, ScaleDecaysThresholdsAndWeightsByHand) {
 TEST(Quantiser, WeightRoundingModesAndBits) {
   auto c = small_current();
   QuantiserOptions floor{.weight_bits = 8, .rounding = WeightRounding::Floor};
-  const FixedExpert f = quantise(c, unlimited_thresholds(), floor);
+  const test_support::FixedCurrentParts f = quantised(c, unlimited_thresholds(), floor);
   EXPECT_EQ(f.input.mantissas(0, 0), 136);
   EXPECT_EQ(f.input.mantissas(1, 2), 102);
   // Floor moves negative weights away from zero: -136.53 -> -137; toward zero gives -136.
   EXPECT_EQ(f.inhibitory_to_excitatory.mantissa, -137);
-  const FixedExpert t = quantise(c, unlimited_thresholds(), {.weight_bits = 8, .rounding = WeightRounding::TowardZero});
+  const test_support::FixedCurrentParts t = quantised(c, unlimited_thresholds(), {.weight_bits = 8, .rounding = WeightRounding::TowardZero});
   EXPECT_EQ(t.inhibitory_to_excitatory.mantissa, -136);
   // 4 bits: the 4 low mantissa bits are dropped, values round to multiples of 16.
-  const FixedExpert four = quantise(c, unlimited_thresholds(), {.weight_bits = 4});
+  const test_support::FixedCurrentParts four = quantised(c, unlimited_thresholds(), {.weight_bits = 4});
   EXPECT_EQ(four.input.exponent, 4);
   EXPECT_EQ(four.input.mantissas(0, 0), 144);  // 136.53 / 16 = 8.53 -> 9 -> 144
   EXPECT_EQ(four.input.mantissas(1, 1), 32);   // 34.13 / 16 = 2.13 -> 2 -> 32
-  EXPECT_THROW(quantise(c, unlimited_thresholds(), {.weight_bits = 9}), ParameterError);
+  EXPECT_THROW(quantised(c, unlimited_thresholds(), {.weight_bits = 9}), ParameterError);
 }
 
 TEST(Quantiser, WeightsWiderThanTheEightBitMantissasAreRefused) {
@@ -99,13 +108,13 @@ TEST(Quantiser, WeightsWiderThanTheEightBitMantissasAreRefused) {
   ResourceProfile wide = unlimited_thresholds();
   wide.synapses.max_weight_bits = 12;
   try {
-    quantise(small_current(), wide, {.weight_bits = 9});
+    quantised(small_current(), wide, {.weight_bits = 9});
     FAIL() << "expected an error";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("weight_bits must be in 1 .. 8 (profile 'loihi1'), got 9"), std::string::npos)
         << e.what();
   }
-  EXPECT_EQ(quantise(small_current(), wide, {.weight_bits = 8}).input.mantissas(0, 0), 137);
+  EXPECT_EQ(quantised(small_current(), wide, {.weight_bits = 8}).input.mantissas(0, 0), 137);
 }
 
 TEST(Quantiser, MixedSignsNeedTwoWeightBits) {
@@ -113,31 +122,31 @@ TEST(Quantiser, MixedSignsNeedTwoWeightBits) {
   c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
   // One bit is the sign's: no magnitude would be left, every weight would become 0.
   try {
-    quantise(c, unlimited_thresholds(), {.weight_bits = 1});
+    quantised(c, unlimited_thresholds(), {.weight_bits = 1});
     FAIL() << "expected an error";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("weight group 'input -> excitatory' has weights of both signs and needs "
                                          "weight_bits >= 2"), std::string::npos) << e.what();
   }
   // Two bits: a sign and one magnitude bit, steps of 128; 136.53 -> 128, -68.27 -> -128.
-  const FixedExpert two = quantise(c, unlimited_thresholds(), {.weight_bits = 2});
+  const test_support::FixedCurrentParts two = quantised(c, unlimited_thresholds(), {.weight_bits = 2});
   EXPECT_EQ(two.input.mantissas(0, 0), 128);
   EXPECT_EQ(two.input.mantissas(0, 1), -128);
   // Groups of one sign keep their one magnitude bit.
-  EXPECT_EQ(quantise(small_current(), unlimited_thresholds(), {.weight_bits = 1}).input.mantissas(0, 0), 128);
+  EXPECT_EQ(quantised(small_current(), unlimited_thresholds(), {.weight_bits = 1}).input.mantissas(0, 0), 128);
 }
 
 TEST(Quantiser, MixedSignLosesOneBitAndTheExponentStopsAtMinusSix) {
   auto c = small_current();
   c.input_weights << 0.5f, -0.25f, 0.0f, 0.001f, 0.125f, 0.375f;
-  const FixedExpert f = quantise(c, unlimited_thresholds());
+  const test_support::FixedCurrentParts f = quantised(c, unlimited_thresholds());
   EXPECT_EQ(f.report.groups[0].sign_mode, "mixed");
   EXPECT_EQ(f.input.mantissas(0, 0), 136);   // 136.53 / 2 = 68.27 -> 68 -> 136
   EXPECT_EQ(f.input.mantissas(0, 1), -68);
 
   c = small_current();
   c.input_weights *= 1e-6f;  // tiny weights: the exponent stops at -6, mantissas just get small
-  const FixedExpert tiny = quantise(c, unlimited_thresholds());
+  const test_support::FixedCurrentParts tiny = quantised(c, unlimited_thresholds());
   EXPECT_EQ(tiny.input.exponent, -6);
   EXPECT_EQ(tiny.input.mantissas(0, 0), 0);  // 0.14 units
   // A negative exponent floors each step's sum to whole activation units (64 units); the report says how much.
@@ -151,7 +160,7 @@ TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {
   c.inhibitory.bias = -0.2985;
   c.inhibitory.v_min = -40.0;
   c.inhibitory.v_init = -40.0;
-  const FixedExpert f = quantise(c, unlimited_thresholds());
+  const test_support::FixedCurrentParts f = quantised(c, unlimited_thresholds());
   const auto& pi = f.report.populations[1];
   // The threshold sets the scale (8388544 / 60 < 8388607 / 40 per mV); Loihi 1's floor must be
   // -(2^k - 1), so the scale drops to (2^22 - 1) / 40 and the floor is exactly -40 mV.
@@ -170,7 +179,7 @@ TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {
   // Without the power-of-two restriction the floor is rounded in the threshold's scale.
   ResourceProfile p2 = unlimited_thresholds();
   p2.neurons.v_min_power_of_two = false;
-  const FixedExpert g = quantise(c, p2);
+  const test_support::FixedCurrentParts g = quantised(c, p2);
   EXPECT_NEAR(g.report.populations[1].scale_per_mv, 8388544 / 60.0, 1e-9);
   EXPECT_EQ(g.inhibitory.v_min, -5592363);  // -5592362.67
 }
@@ -178,7 +187,7 @@ TEST(Quantiser, BiasFloorAndPowerOfTwoFloor) {
 TEST(Quantiser, ThresholdConfigurationLimitClustersPerCore) {
   ResourceProfile p = builtin_profile("loihi1");
   p.core.threshold_configurations = 2;
-  const FixedExpert f = quantise(small_current(), p);
+  const test_support::FixedCurrentParts f = quantised(small_current(), p);
   // Mantissas 43690, 87381, 131071 in 2 levels: {43690} and {87381, 131071} (the closer pair),
   // whose mean is 109226.
   EXPECT_EQ(f.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 109226, 109226}));
@@ -191,12 +200,12 @@ TEST(Quantiser, ThresholdConfigurationLimitClustersPerCore) {
 
   // On separate cores each core's thresholds fit: nothing is lost.
   const std::vector<std::int32_t> cores{0, 0, 1};
-  const FixedExpert split = quantise(small_current(), p, {}, cores);
+  const test_support::FixedCurrentParts split = quantised(small_current(), p, {}, cores);
   EXPECT_EQ(split.excitatory.threshold_mantissas, (std::vector<std::int32_t>{43690, 87381, 131071}));
   EXPECT_TRUE(split.report.populations[0].thresholds.representable);
 
   // The split policy refuses to cluster.
-  EXPECT_THROW(quantise(small_current(), p, {.thresholds = ThresholdPolicy::SplitCores}), ParameterError);
+  EXPECT_THROW(quantised(small_current(), p, {.thresholds = ThresholdPolicy::SplitCores}), ParameterError);
 }
 
 TEST(ThresholdClustering, OptimalOneDimensionalLevels) {
@@ -224,9 +233,11 @@ TEST(ConductanceQuantiser, ReferenceConstantsByHand) {
   e.input_delays_ms = Eigen::MatrixXf::Constant(4, 3, 9.8f);
   e.theta_mv = {20.0f, 25.5f, 35.0f};
   const ResourceProfile profile = builtin_profile("loihi2");
-  const CurrentExpert mapped = map_to_current(e, profile);
-  ASSERT_DOUBLE_EQ(mapped.dt_ms, 0.2);
-  const FixedConductanceExpert f = quantise_conductance(e, mapped, profile);
+  const NetworkSpec reference = test_support::hw_expert_spec(e);
+  const CurrentForm mapped = map_to_current(reference, profile);
+  ASSERT_DOUBLE_EQ(mapped.spec.partition.dt_ms, 0.2);
+  const test_support::FixedConductanceParts f =
+      test_support::fixed_parts(quantise_conductance(reference, mapped.spec, profile));
   const auto& x = f.excitatory;
   EXPECT_EQ(x.e_rest, -65 * 65536);
   EXPECT_EQ(x.e_exc, 0);
@@ -269,7 +280,8 @@ TEST(ConductanceQuantiser, NeedsProgrammableNeurons) {
   e.theta_mv = {20.0f, 20.0f};
   const ResourceProfile loihi1 = builtin_profile("loihi1");
   try {
-    quantise_conductance(e, map_to_current(e, loihi1), loihi1);
+    const NetworkSpec reference = test_support::hw_expert_spec(e);
+    quantise_conductance(reference, map_to_current(reference, loihi1).spec, loihi1);
     FAIL() << "expected an error";
   } catch (const ParameterError& error) {
     EXPECT_NE(std::string(error.what()).find("needs programmable neurons; profile 'loihi1' has none"), std::string::npos)

@@ -14,7 +14,7 @@
 #include "neuroshard/hw/allocator.hpp"
 #include "neuroshard/hw/current_mapping.hpp"
 #include "neuroshard/hw/energy_model.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/expert_forms.hpp"
 #include "neuroshard/hw/network_graph.hpp"
 #include "neuroshard/hw/presentation.hpp"
 #include "neuroshard/hw/quantiser.hpp"
@@ -45,7 +45,7 @@ struct HardwareReport {
   std::string to_table() const;
 };
 
-HardwareReport compile(std::span<const ExpertNetwork> experts, const ResourceProfile& profile,
+HardwareReport compile(std::span<const NamedExpert> experts, const ResourceProfile& profile,
                        const CompileOptions& options = {});
 
 // Presents every query (input rates, Hz per input) to every expert's fixed-point model (current

@@ -11,10 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "neuroshard/hw/current_mapping.hpp"
-#include "neuroshard/hw/expert_network.hpp"
-#include "neuroshard/hw/fixed_conductance_compartment.hpp"
-#include "neuroshard/hw/fixed_synapses.hpp"
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/hw/quantiser.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
 
@@ -44,24 +41,18 @@ struct ConductanceQuantisationReport {
   nlohmann::json to_json() const;
 };
 
-// The expert as integer conductance programs and synapses, at the hardware step.
-struct FixedConductanceExpert {
-  std::string name;
-  double dt_ms = 0;
-  FixedConductanceCompartment::Parameters excitatory, inhibitory;
-  FixedDense input;                                 // into the excitatory g_e
-  FixedOneToOne excitatory_to_inhibitory;           // into the inhibitory g_e
-  FixedAllToAllButSelf inhibitory_to_excitatory;    // into the excitatory g_i
+// The expert as integer conductance programs (FixedConductanceCompartment) and synapse groups, at
+// the hardware step: a rewrite of its spec, model by model (twins.hpp), keeping populations,
+// projections, monitors and the input population.
+struct FixedConductanceForm {
+  NetworkSpec spec;
   ConductanceQuantisationReport report;
-
-  std::size_t inputs() const { return static_cast<std::size_t>(input.mantissas.rows()); }
-  std::size_t excitatory_size() const { return static_cast<std::size_t>(input.mantissas.cols()); }
 };
 
 // `mapped` gives the hardware step and the delays in its steps (map_to_current of the same
 // expert and profile). Throws ParameterError when the profile has no programmable neurons, the
 // hardware step is not a whole multiple of the reference's, or a delay exceeds the profile.
-FixedConductanceExpert quantise_conductance(const ExpertNetwork& reference, const CurrentExpert& mapped,
-                                            const ResourceProfile& profile, const QuantiserOptions& options = {});
+FixedConductanceForm quantise_conductance(const NetworkSpec& reference, const NetworkSpec& mapped,
+                                          const ResourceProfile& profile, const QuantiserOptions& options = {});
 
 }  // namespace neuroshard::hw

@@ -1,6 +1,8 @@
 #pragma once
 // Maps the conductance-based expert onto current-based compartments (FloatCompartment), the
-// only kind a Loihi-style core computes. The approximation, documented in docs/hardware.md:
+// only kind a Loihi-style core computes: a rewrite of the expert's spec, model by model
+// (twins.hpp), into the spec of its float-current form. The approximation, documented in
+// docs/hardware.md:
 //  - voltages are measured from the reset potential (the hardware resets to 0); a resting
 //    potential other than the reset becomes a constant bias;
 //  - a conductance jump w on a channel with reversal E becomes a current jump
@@ -16,15 +18,13 @@
 //    delay fits the profile's axon delays; decays are the reference's over that step;
 //  - the excitatory timer (a minimum interval between spikes) is a hold-off on programmable
 //    neurons, and otherwise approximated by the longest refractory hold the profile allows.
-#include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "neuroshard/hw/float_compartment.hpp"
-#include "neuroshard/hw/expert_network.hpp"
-#include "neuroshard/hw/fixed_synapses.hpp"
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
 
 namespace neuroshard::hw {
@@ -72,21 +72,18 @@ struct MappingReport {
   nlohmann::json to_json() const;
 };
 
-// The expert as current-based compartments, in float, at the hardware step.
-struct CurrentExpert {
-  std::string name;
-  double dt_ms = 0;
-  FloatCompartment::Parameters excitatory, inhibitory;
-  Eigen::MatrixXf input_weights;        // inputs x excitatory, mV per step added to u
-  IntMatrix input_delay_steps;          // inputs x excitatory
-  float excitatory_to_inhibitory = 0;   // mV per step
-  float inhibitory_to_excitatory = 0;   // mV per step (negative)
+// The expert as current-based compartments, in float, at the hardware step: its spec with the
+// same populations, projections and monitors, in the same order, and the same input population;
+// the neurons are FloatCompartments (voltages in mV from the reset potential), the projections
+// go into their "a_in" (weights in mV per step added to u), delays are whole hardware steps.
+struct CurrentForm {
+  NetworkSpec spec;
   MappingReport report;
-
-  std::size_t inputs() const { return static_cast<std::size_t>(input_weights.rows()); }
-  std::size_t excitatory_size() const { return static_cast<std::size_t>(input_weights.cols()); }
 };
 
-CurrentExpert map_to_current(const ExpertNetwork& expert, const ResourceProfile& profile, const MappingOptions& options = {});
+// `reference` is the expert's spec as ensemble::answering_spec or expert_spec give it (learning
+// frozen or not: the form is static); a spec of another shape is refused, naming what is missing.
+CurrentForm map_to_current(const NetworkSpec& reference, const ResourceProfile& profile,
+                           const MappingOptions& options = {});
 
 }  // namespace neuroshard::hw

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/hw/expert_forms.hpp"
 #include "neuroshard/hw/presentation.hpp"
 
 namespace neuroshard::hw {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/core/spike_history.hpp"
 
 namespace neuroshard::hw {
 
-struct CurrentExpert;
 
 struct GraphPopulation {
   std::string name;
@@ -53,7 +53,10 @@ struct NetworkGraph {
   std::size_t add_group(GraphGroup group);  // validates sizes and ordering
 };
 
-// The graph of one expert: "input" (external) -> "exc" -> "inh" -> "exc".
-NetworkGraph expert_graph(const CurrentExpert& expert, int weight_bits, std::vector<std::int32_t> excitatory_threshold_ids = {});
+// The graph of one expert from its float-current form (map_to_current(...).spec): its populations
+// (sources external), "input" -> "exc" dense, "exc" -> "inh" one to one, "inh" -> "exc" all but
+// self; the threshold ids are those of "exc".
+NetworkGraph expert_graph(const NetworkSpec& mapped, std::string name, int weight_bits,
+                          std::vector<std::int32_t> excitatory_threshold_ids = {});
 
 }  // namespace neuroshard::hw

@@ -1,5 +1,5 @@
 #pragma once
-// Presenting a sequence of inputs to one expert in any of its forms, with the reference's
+// Presenting a sequence of inputs to one expert in any of its forms (a spec: expert_forms.hpp), with the reference's
 // timing: a rest, then for every input its image time and a rest (an input's counts include
 // the rest after it; state carries over). The input spikes are drawn once, so every form sees
 // exactly the same spikes (rounded to its own step).
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "neuroshard/hw/allocator.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/hw/network_graph.hpp"
 #include "neuroshard/hw/operation_counter.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -39,8 +39,10 @@ struct PresentationRun {
   std::vector<ActivityRecord> activity;                       // per presentation, when counting
 };
 
-PresentationRun run_presentations(const ExpertForms& expert, Backend backend,
-                                  std::span<const models::SpikeListSource::Spike> spikes, std::size_t presentations,
+// `form` is one form of an expert (ExpertForms::spec): its "input" population becomes a spike list
+// of `spikes`, and the spikes of its "exc" population are counted.
+PresentationRun run_presentations(const NetworkSpec& form, std::span<const models::SpikeListSource::Spike> spikes,
+                                  std::size_t presentations,
                                   const PresentationSchedule& schedule, const OperationCounting* counting = nullptr);
 
 }  // namespace neuroshard::hw

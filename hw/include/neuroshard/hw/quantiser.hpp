@@ -1,17 +1,18 @@
 #pragma once
-// Turns the float current-based expert into the integer one a Loihi-style core runs:
+// Turns the float current-based form of an expert into the integer one a Loihi-style core runs:
 // 12-bit decays, 17-bit threshold mantissas (<< 6), n-bit weight mantissas with one exponent
 // per synapse group, 13-bit bias mantissas with an exponent, v_min, refractory and hold-off
 // counts. Each population has its own voltage scale (v units per mV), the largest for which
 // thresholds, the floor, biases and weights all fit. The choices where public emulators
 // disagree (rounding, exponent order, -7) are in docs/hardware.md.
 #include <cstdint>
+#include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "neuroshard/hw/current_mapping.hpp"
+#include "neuroshard/core/network_spec.hpp"
 #include "neuroshard/hw/fixed_compartment.hpp"
 #include "neuroshard/hw/fixed_synapses.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -85,24 +86,21 @@ struct QuantisationReport {
   nlohmann::json to_json() const;
 };
 
-// The expert as integer compartments and synapses, at the hardware step.
-struct FixedExpert {
-  std::string name;
-  double dt_ms = 0;
-  FixedCompartment::Parameters excitatory, inhibitory;
-  FixedDense input;
-  FixedOneToOne excitatory_to_inhibitory;
-  FixedAllToAllButSelf inhibitory_to_excitatory;
+// The float-current form as integer compartments (FixedCompartment) and synapse groups
+// (FixedDense, FixedOneToOne, FixedAllToAllButSelf), at the hardware step: a rewrite of its spec,
+// model by model (twins.hpp), keeping populations, projections, monitors and the input population.
+struct FixedForm {
+  NetworkSpec spec;
   QuantisationReport report;
-
-  std::size_t inputs() const { return static_cast<std::size_t>(input.mantissas.rows()); }
-  std::size_t excitatory_size() const { return static_cast<std::size_t>(input.mantissas.cols()); }
 };
 
-// `excitatory_core` gives the core of every excitatory neuron (from the allocator), so that the
-// threshold limit is applied per core; empty: all neurons share one core's configurations.
-FixedExpert quantise(const CurrentExpert& expert, const ResourceProfile& profile, const QuantiserOptions& options = {},
-                     std::span<const std::int32_t> excitatory_core = {});
+// The core of every neuron of a population (from the allocator), by population name, so that
+// the threshold limit is applied per core; a population not listed shares one core's configurations.
+using PopulationCores = std::map<std::string, std::vector<std::int32_t>, std::less<>>;
+
+// `mapped` is a float-current form (map_to_current(...).spec).
+FixedForm quantise(const NetworkSpec& mapped, const ResourceProfile& profile, const QuantiserOptions& options = {},
+                   const PopulationCores& cores = {});
 
 // Rounds x to an integer by the given rule.
 std::int64_t round_weight(double x, WeightRounding rounding);
