@@ -107,7 +107,9 @@ void BM_FloatConductanceExpertAtHwStep(benchmark::State& state) {
 void BM_FloatCurrentExpert(benchmark::State& state) {
   run(state, hw::Backend::FloatCurrent, expert().dt_ms(hw::Backend::FloatCurrent));
 }
-void BM_FixedExpert(benchmark::State& state) { run(state, hw::Backend::FixedCurrent, expert().dt_ms(hw::Backend::FixedCurrent)); }
+void BM_FixedExpert(benchmark::State& state) {
+  run(state, hw::Backend::FixedCurrent, expert().dt_ms(hw::Backend::FixedCurrent));
+}
 void BM_FixedConductanceExpert(benchmark::State& state) {
   run(state, hw::Backend::FixedConductance, expert().dt_ms(hw::Backend::FixedConductance));
 }

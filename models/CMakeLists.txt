@@ -4,5 +4,5 @@
 neuroshard_library(models
   SOURCES src/connectivity.cpp src/expected_drive.cpp src/weight_normalisation.cpp
           src/lif_cond.cpp src/lif_cond_adaptive.cpp src/lif_curr.cpp src/poisson_source.cpp
-          src/spike_list_source.cpp src/trace_stdp.cpp src/weight_matrix.cpp
+          src/presentations.cpp src/spike_list_source.cpp src/trace_stdp.cpp src/weight_matrix.cpp
   PUBLIC_DEPENDS neuroshard::core Eigen3::Eigen)

@@ -4,18 +4,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
-#include <mutex>
 #include <regex>
 
-#include "neuroshard/core/random.hpp"
-#include "neuroshard/core/simulator.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
+#include "neuroshard/ensemble/form_comparison.hpp"
 #include "neuroshard/ensemble/method_names.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/preprocess.hpp"
 #include "neuroshard/ensemble/responses.hpp"
-#include "neuroshard/ensemble/stable_hash.hpp"
 #include "neuroshard/hw/presentation.hpp"
 
 namespace neuroshard::tools {
@@ -23,57 +19,16 @@ namespace neuroshard::tools {
 namespace {
 
 namespace fs = std::filesystem;
-using ensemble::SpikeCounts;
 
-std::string method_name(hw::Backend backend, int draw) {
-  std::string name = std::string("ensemble-snn-") + hw::backend_name(backend);
-  std::replace(name.begin(), name.end(), '_', '-');
-  return draw == 0 ? name : name + " (another input draw)";
-}
-
-// One backend answering on one draw of the input spikes.
-struct Run {
-  hw::Backend backend;
-  int draw;
-};
-
-// The input spikes of one expert's queries: draw 0 is keyed as it always was, so that answers kept
-// from before the noise floor existed stay valid.
-std::uint64_t draw_seed(std::uint64_t seed, std::size_t block, int draw) {
-  return draw == 0 ? RandomStream(seed, {0x4857, block}).next_u64()
-                   : RandomStream(seed, {0x4857, block, std::uint64_t(draw)}).next_u64();
-}
-
-// Everything one backend's answers of one expert depend on: what a kept counts file must match.
-std::uint64_t answers_hash(const ensemble::ProtocolConfig& config, const ensemble::ExpertModel& expert,
-                           Run run, const hw::ResourceProfile& profile, const hw::CompileOptions& options,
-                           std::uint64_t queries_hash) {
-  const hw::Backend backend = run.backend;
-  std::string what = fmt::format("{} {} {} {} {}", config.expert.hash(), config.seed, expert.block, expert.first_place,
-                                 hw::backend_name(backend));
-  if (run.draw != 0) what += fmt::format(" draw {}", run.draw);
-  // The float reference model does not depend on the chip: its answers serve every profile.
-  if (backend == hw::Backend::FloatConductance) return ensemble::stable_hash(what, queries_hash);
+// What a fixed-point or mapped form's answers depend on beyond the expert: the chip and the
+// options. The float reference model does not depend on the chip: its answers serve every profile.
+std::string form_dependencies(hw::Backend backend, const hw::ResourceProfile& profile,
+                              const hw::CompileOptions& options) {
+  if (backend == hw::Backend::FloatConductance) return {};
   // The whole profile, not its name: a profile file may keep a built-in name and change a limit.
   const auto& q = options.quantiser;
-  return ensemble::stable_hash(fmt::format("{} {} {} {} {} {}", what, profile.to_json().dump(), q.weight_bits,
-                                           int(q.rounding), int(q.thresholds), options.mapping.hw_dt_ms),
-                               queries_hash);
-}
-
-SpikeCounts to_counts(const std::vector<std::vector<std::uint32_t>>& per_presentation, std::size_t neurons) {
-  SpikeCounts counts(Eigen::Index(per_presentation.size()), Eigen::Index(neurons));
-  for (std::size_t k = 0; k < per_presentation.size(); ++k)
-    for (std::size_t n = 0; n < neurons; ++n)
-      counts(Eigen::Index(k), Eigen::Index(n)) =
-          static_cast<std::uint16_t>(std::min<std::uint32_t>(per_presentation[k][n], 0xffff));
-  return counts;
-}
-
-double agreement(const ensemble::Evaluation& a, const ensemble::Evaluation& b) {
-  std::size_t same = 0;
-  for (std::size_t q = 0; q < a.predictions.size(); ++q) same += a.predictions[q] == b.predictions[q];
-  return a.predictions.empty() ? 1.0 : double(same) / double(a.predictions.size());
+  return fmt::format("{} {} {} {} {}", profile.to_json().dump(), q.weight_bits, int(q.rounding), int(q.thresholds),
+                     options.mapping.hw_dt_ms);
 }
 
 }  // namespace
@@ -109,79 +64,33 @@ HardwareComparison compare_backends(ensemble::VprPipeline& pipeline, const hw::R
   HardwareComparison comparison{config.protocol, experts, queries, set.theta_h,
                                 hw::compile(networks, profile, compile_options), {}};
 
-  std::vector<std::vector<float>> rates;
-  std::uint64_t queries_hash = ensemble::kStableHashStart;
-  for (const auto& image : set.queries) {
-    rates.push_back(ensemble::input_rates(image, config.expert));
-    queries_hash = ensemble::stable_hash(image, queries_hash);
-  }
-  const hw::PresentationSchedule schedule{config.expert.initial_rest_ms, config.expert.stimulus_ms, config.expert.rest_ms};
-
-  // answers[b][i]: backend b, test expert i. Every expert sees its own draw of the input spikes
-  // (keyed by the seed and its block), the same in every backend.
-  std::vector<Run> runs;
-  for (const hw::Backend backend : options.backends) runs.push_back({backend, 0});
-  if (options.noise_floor) runs.push_back({options.backends.front(), 1});
-  std::vector<std::vector<SpikeCounts>> answers(runs.size(), std::vector<SpikeCounts>(experts));
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
-  const std::size_t total = experts * runs.size() * queries;
-  if (!options.counts_folder.empty()) fs::create_directories(options.counts_folder);
-  parallel_for(experts, options.threads, [&](std::size_t i) {
-    const ensemble::ExpertModel& expert = set.experts[i];
-    const hw::ExpertForms& forms = comparison.report.experts[i].forms;
-    std::vector<models::SpikeListSource::Spike> spikes;
-    int spikes_draw = -1;
-    for (std::size_t b = 0; b < runs.size(); ++b) {
-      const hw::Backend backend = runs[b].backend;
-      const std::uint64_t hash = answers_hash(config, expert, runs[b], profile, compile_options, queries_hash);
-      const std::string name = runs[b].draw == 0 ? hw::backend_name(backend)
-                                                 : fmt::format("{}-draw{}", hw::backend_name(backend), runs[b].draw);
-      const fs::path file = options.counts_folder.empty()
-                                ? fs::path()
-                                : options.counts_folder / fmt::format("hw-{}-{:04d}.nsc", name, expert.block);
-      if (!file.empty() && fs::exists(file)) {
-        try {
-          answers[b][i] = ensemble::load_counts(file, hash).counts;
-        } catch (const ensemble::ModelFileError& e) {  // another configuration, or damaged: answer again
-          spdlog::debug("{}; answering again", e.what());
-        }
-      }
-      if (answers[b][i].rows() != Eigen::Index(queries)) {
-        if (spikes_draw != runs[b].draw) {
-          spikes = hw::poisson_presentations(rates, schedule, forms.dt_ms(hw::Backend::FloatConductance),
-                                             draw_seed(config.seed, expert.block, runs[b].draw));
-          spikes_draw = runs[b].draw;
-        }
-        const hw::PresentationRun run = hw::run_presentations(forms.spec(backend), spikes, queries, schedule);
-        answers[b][i] = to_counts(run.excitatory_counts, forms.excitatory_size());
-        if (!file.empty()) ensemble::save_counts(file, {expert.block, name, hash, answers[b][i]});
-      }
-      const std::size_t now = done += queries;
-      if (options.progress) {
-        const std::lock_guard lock(progress_mutex);
-        options.progress(now, total);
-      }
-    }
-  });
+  // Each backend is a form of the experts the ensemble answers with.
+  std::vector<ensemble::ExpertForm> forms;
+  for (const hw::Backend backend : options.backends)
+    forms.push_back({hw::backend_name(backend),
+                     [&comparison, backend](std::size_t i) -> const NetworkSpec& {
+                       return comparison.report.experts[i].forms.spec(backend);
+                     },
+                     form_dependencies(backend, profile, compile_options)});
+  const ensemble::FormComparisonOptions form_options{options.noise_floor, options.threads, options.counts_folder, "hw",
+                                                     options.progress, options.similarity};
+  const std::vector<ensemble::FormAnswers> answers = ensemble::compare_forms(pipeline, forms, form_options);
 
   const std::size_t energy_queries = std::min(options.energy_queries, queries);
   if (energy_queries > 0) {
+    std::vector<std::vector<float>> rates;
+    for (std::size_t q = 0; q < energy_queries; ++q) rates.push_back(ensemble::input_rates(set.queries[q], config.expert));
+    const hw::PresentationSchedule schedule{config.expert.initial_rest_ms, config.expert.stimulus_ms,
+                                            config.expert.rest_ms};
     spdlog::info("pricing the first {} queries of the {} model on {} ({} experts, operations counted)", energy_queries,
                  hw::backend_name(options.priced), profile.name, experts);
-    hw::measure_queries(comparison.report, std::span(rates).first(energy_queries), schedule, config.seed + 1,
-                        options.priced);
+    hw::measure_queries(comparison.report, rates, schedule, config.seed + 1, options.priced);
   }
 
-  for (std::size_t b = 0; b < runs.size(); ++b) {
-    BackendAnswers a{runs[b].backend, runs[b].draw,
-                     pipeline.score(method_name(runs[b].backend, runs[b].draw), answers[b], set, options.similarity)};
-    double spikes = 0;
-    for (const SpikeCounts& counts : answers[b]) spikes += counts.cast<double>().sum();
-    a.spikes_per_query = queries ? spikes / double(queries) : 0.0;
-    a.agreement = agreement(comparison.answers.empty() ? a.result.evaluation : comparison.answers.front().result.evaluation,
-                            a.result.evaluation);
-    comparison.answers.push_back(std::move(a));
+  for (const ensemble::FormAnswers& a : answers) {
+    const std::size_t form = std::size_t(
+        std::find_if(forms.begin(), forms.end(), [&](const auto& f) { return f.name == a.form; }) - forms.begin());
+    comparison.answers.push_back({options.backends[form], a.draw, a.result, a.spikes_per_query, a.agreement});
   }
   return comparison;
 }

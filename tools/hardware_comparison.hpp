@@ -1,8 +1,8 @@
 #pragma once
 // Where the place-recognition ensemble meets the hardware layer, which know nothing of each
-// other: trained experts handed to hw/ as plain network descriptions, and the protocol's test
-// queries answered by the float model and by its fixed-point emulation on the same input
-// spikes, scored by the same fusion, hyperactive mask and theta_h as the float ensemble.
+// other: trained experts handed to hw/ as their specs, compiled into every form, and the forms
+// handed back to the ensemble's comparison (ensemble::compare_forms), which answers the
+// protocol's test queries with each; the energy of the priced form's queries; the results printed.
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -34,7 +34,7 @@ struct ComparisonOptions {
   std::size_t energy_queries = 100;  // the first queries, run once more with operations counted
   hw::Backend priced = hw::Backend::FixedCurrent;  // the fixed-point model those queries run on
   unsigned threads = 0;
-  std::filesystem::path counts_folder;  // per expert and backend answers, kept for resuming
+  std::filesystem::path counts_folder;  // per expert and backend answers (hw-<backend>-NNNN.nsc), kept for resuming
   std::function<void(std::size_t done, std::size_t total)> progress;
   // Where each backend's similarity matrix and the ground truth go (none when null).
   ensemble::SimilarityFiles* similarity = nullptr;

@@ -90,7 +90,7 @@ void quantise_population(const PopulationSource& src, const FixedContext& c, Fix
 
 FixedConductanceForm quantise_conductance(const NetworkSpec& reference, const NetworkSpec& mapped,
                                           const ResourceProfile& profile, const QuantiserOptions& o) {
-  expert_network(reference).validate();
+  expert_network(reference);  // checks the expert's shape, naming what is wrong
   if (!profile.neurons.programmable_neurons)
     fail_parameter("the conductance-based expert needs programmable neurons; profile '{}' has none (use the "
                    "current-based mapping)", profile.name);

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
-
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "form_rewrite.hpp"
 #include "neuroshard/hw/expert_network.hpp"
@@ -62,7 +61,7 @@ void clip_refractory(PopulationMapping& p, const ResourceProfile& profile, Mappi
 }  // namespace
 
 CurrentForm map_to_current(const NetworkSpec& reference, const ResourceProfile& profile, const MappingOptions& o) {
-  expert_network(reference).validate();  // the mapping's approximations assume the expert's shape
+  expert_network(reference);  // checks the shape the mapping's approximations assume, naming what is wrong
   CurrentForm form;
   MappingReport& r = form.report;
   const double reference_dt = reference.partition.dt_ms;
