@@ -16,6 +16,7 @@
 #include "neuroshard/ensemble/atomic_file.hpp"
 #include "neuroshard/ensemble/data_error.hpp"
 #include "neuroshard/ensemble/model_file.hpp"
+#include "neuroshard/hw/current_mapping.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
 #include "neuroshard/nir/expert_export.hpp"
 #include "neuroshard/nir/export.hpp"
@@ -74,11 +75,12 @@ void export_expert(const NirExportOptions& options) {
   const ensemble::ExpertModel model = ensemble::load_expert(options.expert, config.expert.training_hash());
   const hw::ResourceProfile profile =
       fs::is_regular_file(options.profile) ? hw::load_profile(options.profile) : hw::builtin_profile(options.profile);
-  const hw::CurrentExpert current = hw::map_to_current(hardware_expert(config.expert, model), profile);
-  const auto lost = nir::write_expert_nir(current, options.out, {.drop_delays = options.drop_delays});
+  const hw::NamedExpert expert = hardware_expert(config.expert, model);
+  const hw::CurrentForm current = hw::map_to_current(expert.spec, profile);
+  const auto lost = nir::write_expert_nir(current.spec, options.out, {.drop_delays = options.drop_delays});
   std::cout << fmt::format("{}: {} inputs, {} excitatory and {} inhibitory neurons at dt = {} s, written to {}\n",
-                           current.name, current.inputs(), current.excitatory_size(), current.excitatory_size(),
-                           current.dt_ms / 1000.0, options.out);
+                           expert.name, current.spec.population("input").size, current.spec.population("exc").size,
+                           current.spec.population("inh").size, current.spec.partition.dt_ms / 1000.0, options.out);
   for (const auto& what : lost) std::cout << "not kept: " << what << "\n";
 }
 

@@ -10,8 +10,10 @@
 
 #include "../support/error_message.hpp"
 #include "../support/scratch_folder.hpp"
+#include "../support/hw_forms.hpp"
 #include "../support/small_expert.hpp"
-#include "neuroshard/hw/expert_builders.hpp"
+#include "neuroshard/ensemble/expert_spec.hpp"
+#include "neuroshard/hw/current_mapping.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
 #include "neuroshard/nir/expert_export.hpp"
 #include "neuroshard/nir/export.hpp"
@@ -26,16 +28,16 @@ namespace {
 using nlohmann::json;
 using test_support::message_of;
 
-// 64 inputs -> 16 excitatory neurons with per-input delays, trained-looking thresholds.
-hw::CurrentExpert small_current_expert(bool per_source_delays) {
-  hw::ExpertNetwork e;
-  e.name = "small";
+// 64 inputs -> 16 excitatory neurons with per-input delays, trained-looking thresholds, the
+// reference's neurons and couplings (ensemble::ExpertShape), mapped to its current form.
+hw::CurrentForm small_current_form(bool per_source_delays) {
   const models::Dense input = test_support::small_expert_input(29, 1, per_source_delays);
-  e.input_weights = input.weights;
-  e.input_delays_ms = input.delays_ms;
   RandomStream rng(29, {2});
-  for (int k = 0; k < 16; ++k) e.theta_mv.push_back(float(20.0 + 10.0 * rng.uniform()));
-  return hw::map_to_current(e, hw::builtin_profile("loihi1"));
+  std::vector<float> theta;
+  for (int k = 0; k < 16; ++k) theta.push_back(float(20.0 + 10.0 * rng.uniform()));
+  const NetworkSpec reference = ensemble::expert_spec({.inputs = 64, .excitatory = 16}, {.dt_ms = 0.1}, input, theta,
+                                                      ensemble::ExpertDrive::Spikes, false);
+  return hw::map_to_current(reference, hw::builtin_profile("loihi1"));
 }
 
 // Poisson-like input at `rate_hz` for `steps` steps of dt_ms, as events [step, input].
@@ -48,17 +50,15 @@ json input_events(std::size_t inputs, Step steps, double dt_ms, double rate_hz) 
   return events;
 }
 
-// The excitatory spike count of the current form itself (CurrentCompartment, Schedule::ByPhase).
-std::uint64_t current_form_count(const hw::CurrentExpert& expert, const json& events, Step steps) {
-  PartitionConfig config;
-  config.dt_ms = expert.dt_ms;
-  config.max_delay_ms = (expert.input_delay_steps.maxCoeff() + 1) * expert.dt_ms;
-  Partition partition(config);
+// The excitatory spike count of the current form itself (FloatCompartment, Schedule::ByPhase),
+// its input replaced by the events.
+std::uint64_t current_form_count(NetworkSpec current, const json& events, Step steps) {
+  const double dt_ms = current.partition.dt_ms;
   models::SpikeListSource::Parameters spikes;
-  for (const auto& e : events) spikes.spikes.push_back({e[0].get<double>() * expert.dt_ms, e[1].get<Index>()});
-  auto& input = partition.add_population<models::SpikeListSource>("input", expert.inputs(), spikes);
-  const hw::ExpertPopulations built = hw::build_current_expert(partition, input, expert);
-  auto& counts = partition.monitor_spike_counts(built.excitatory);
+  for (const auto& e : events) spikes.spikes.push_back({e[0].get<double>() * dt_ms, e[1].get<Index>()});
+  current.population("input").model = ModelSpec::of<models::SpikeListSource>(spikes);
+  Partition partition(current);
+  auto& counts = partition.monitor_spike_counts(partition.population("exc"));
   partition.run_steps(steps);
   return counts.total();
 }
@@ -74,10 +74,12 @@ struct ExpertRun {
   json input, run;
 };
 
-ExpertRun run_exported(const hw::CurrentExpert& expert, const std::filesystem::path& graph, Step steps) {
-  write_expert_nir(expert, graph);
-  json input{{"dt", expert.dt_ms / 1000.0}, {"steps", steps},
-             {"inputs", {{"input", {{"events", input_events(expert.inputs(), steps, expert.dt_ms, 60.0)}}}}}};
+ExpertRun run_exported(const NetworkSpec& current, const std::filesystem::path& graph, Step steps) {
+  write_expert_nir(current, graph);
+  const double dt_ms = current.partition.dt_ms;
+  const std::size_t inputs = current.population("input").size;
+  json input{{"dt", dt_ms / 1000.0}, {"steps", steps},
+             {"inputs", {{"input", {{"events", input_events(inputs, steps, dt_ms, 60.0)}}}}}};
   json ran = run_nir(graph, input);
   double total = 0;
   for (const auto& c : ran["outputs"]["output"]["counts"]) total += c.get<double>();
@@ -88,17 +90,17 @@ ExpertRun run_exported(const hw::CurrentExpert& expert, const std::filesystem::p
 // hold approximated, and the count of the current form without what NIR cannot express, exactly
 // (but for rounding: float currents in the compartment, double in the graph).
 TEST(NirExpert, ItsGraphRunsLikeTheCurrentForm) {
-  const hw::CurrentExpert expert = small_current_expert(true);
-  const Step steps = Step(std::llround(2000.0 / expert.dt_ms));  // 2 s
-  const ExpertRun whole = run_exported(expert, work_folder() / "expert.nir", steps);
+  const NetworkSpec current = small_current_form(true).spec;
+  const Step steps = Step(std::llround(2000.0 / current.partition.dt_ms));  // 2 s
+  const ExpertRun whole = run_exported(current, work_folder() / "expert.nir", steps);
   std::ofstream(work_folder() / "expert-input.json") << whole.input.dump();
   std::ofstream(work_folder() / "expert-run.json") << whole.run.dump();
   const json& events = whole.input["inputs"]["input"]["events"];
-  const double current_form = double(current_form_count(expert, events, steps));
+  const double current_form = double(current_form_count(current, events, steps));
   ASSERT_GT(current_form, 100.0);
   EXPECT_NEAR(whole.graph_spikes, current_form, 0.05 * current_form);
 
-  const hw::CurrentExpert bare = nir_expressible(expert);
+  const NetworkSpec bare = nir_expressible(current);
   const ExpertRun expressible = run_exported(bare, work_folder() / "expressible-expert.nir", steps);
   const double bare_form = double(current_form_count(bare, events, steps));
   EXPECT_NEAR(expressible.graph_spikes, bare_form, 0.01 * bare_form);
@@ -109,9 +111,10 @@ TEST(NirExpert, ItsGraphRunsLikeTheCurrentForm) {
 }
 
 TEST(NirExpert, TheGraphHasTheExpertsShape) {
-  const hw::CurrentExpert expert = small_current_expert(true);
+  const hw::CurrentForm form = small_current_form(true);
+  const test_support::CurrentParts expert = test_support::current_parts(form);
   const test_support::ScratchFolder folder("nir-export");
-  write_expert_nir(expert, folder.path() / "e.nir");
+  write_expert_nir(form.spec, folder.path() / "e.nir");
   const Graph g = read_graph(folder.path() / "e.nir");
   EXPECT_EQ(g.node("input").type, "Input");
   EXPECT_EQ(g.node("exc").type, "CubaLIF");
@@ -135,14 +138,30 @@ TEST(NirExpert, TheGraphHasTheExpertsShape) {
 }
 
 TEST(NirExpert, PerSynapseDelaysAreRefusedUnlessDropped) {
-  const hw::CurrentExpert expert = small_current_expert(false);
+  const NetworkSpec current = small_current_form(false).spec;
   const test_support::ScratchFolder folder("nir-export");
-  const std::string m = message_of<NirError>([&] { write_expert_nir(expert, folder.path() / "e.nir"); });
+  const std::string m = message_of<NirError>([&] { write_expert_nir(current, folder.path() / "e.nir"); });
   EXPECT_NE(m.find("projection input -> exc"), std::string::npos) << m;
   EXPECT_NE(m.find("--drop-delays"), std::string::npos) << m;
-  const auto lost = write_expert_nir(expert, folder.path() / "e.nir", {.drop_delays = true});
+  const auto lost = write_expert_nir(current, folder.path() / "e.nir", {.drop_delays = true});
   EXPECT_NE(lost.back().find("dropped"), std::string::npos);
   EXPECT_FALSE(read_graph(folder.path() / "e.nir").find("input_to_exc_delay"));
+}
+
+// The export reads the current form's spec: the reference (conductance) spec, or a form without
+// one of its parts, is refused naming the population or projection.
+TEST(NirExport, AnExpertThatIsNotACurrentFormIsRefusedByName) {
+  const test_support::ScratchFolder folder("nir-export");
+  const models::Dense input = test_support::small_expert_input(29, 1, true);
+  const NetworkSpec reference =
+      ensemble::expert_spec({.inputs = 64, .excitatory = 16}, {.dt_ms = 0.1}, input, {}, ensemble::ExpertDrive::Spikes, false);
+  std::string m = message_of<NirError>([&] { write_expert_nir(reference, folder.path() / "e.nir"); });
+  EXPECT_NE(m.find("population 'exc' of the expert's current form is 'lif_cond_adaptive'"), std::string::npos) << m;
+
+  NetworkSpec current = small_current_form(true).spec;
+  std::erase_if(current.projections, [](const ProjectionSpec& j) { return j.source == "inh"; });
+  m = message_of<NirError>([&] { write_expert_nir(current, folder.path() / "e.nir"); });
+  EXPECT_NE(m.find("no projection inh -> exc"), std::string::npos) << m;
 }
 
 TEST(NirExport, RefusesModelsNirCannotExpress) {

@@ -1,7 +1,7 @@
 #pragma once
-// A trained expert, learning frozen, as a NIR graph: its current-based form (hw::CurrentExpert,
-// what the hardware layer maps the conductance model to) written with NIR's CubaLIF, whose
-// forward-Euler step at the expert's hardware step dt is CurrentCompartment's:
+// A trained expert, learning frozen, as a NIR graph: its current-based form (the spec of
+// hw::map_to_current's CurrentForm: FloatCompartments at the hardware step) written with NIR's
+// CubaLIF, whose forward-Euler step at the form's step dt is FloatCompartment's:
 //   input -> [Delay, one per input] -> Linear (input weights) -> exc (CubaLIF)
 //   exc -> Linear (one to one) -> inh (CubaLIF) -> Linear (all but self) -> exc;  exc -> output
 // With tau_syn = dt / du, tau_mem = dt / dv, w_in = 1 / du, R = 1 / dv, v_leak = bias / dv and
@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "neuroshard/core/network_spec.hpp"
-#include "neuroshard/hw/current_mapping.hpp"
 #include "neuroshard/nir/export.hpp"
 
 namespace neuroshard::nir {
@@ -29,14 +28,19 @@ struct ExpertExport {
   std::vector<std::string> lost;   // what the graph does not keep, one sentence each
 };
 
+// `current` below is the spec of an expert's current form (hw::CurrentForm::spec): populations
+// "input", "exc" and "inh" (hw::FloatCompartment), a Dense "input" -> "exc", a OneToOne
+// "exc" -> "inh" and an AllToAllButSelf "inh" -> "exc", all into "a_in". A spec of another shape
+// is a NirError naming what is missing.
+
 // The current form without what a NIR graph cannot hold (no refractory hold, no minimum interval,
 // no floor, u starting at 0): the network its exported graph is exactly, to measure what is lost.
-hw::CurrentExpert nir_expressible(hw::CurrentExpert expert);
+NetworkSpec nir_expressible(NetworkSpec current);
 
-ExpertExport current_expert_spec(const hw::CurrentExpert& expert);
+ExpertExport current_expert_spec(const NetworkSpec& current);
 // Writes the graph; returns what it does not keep. Per-synapse input delays are a NirError unless
 // options.drop_delays.
-std::vector<std::string> write_expert_nir(const hw::CurrentExpert& expert, const std::filesystem::path& file,
+std::vector<std::string> write_expert_nir(const NetworkSpec& current, const std::filesystem::path& file,
                                           const ExportOptions& options = {});
 
 }  // namespace neuroshard::nir
