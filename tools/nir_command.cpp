@@ -38,6 +38,7 @@ struct NirRunOptions {
 struct NirExportOptions {
   std::string spec, expert, config, out;
   std::string profile = "loihi1";
+  std::string form = "current";
   double dt = 1e-3;
   bool drop_delays = false;
 };
@@ -116,6 +117,15 @@ void add_nir_command(CLI::App& app, bool&) {
                              "With --expert: the protocol configuration it was trained with; default: the embedded data set");
   export_command->add_option("--profile", exported->profile,
                              "With --expert: the resource profile whose hardware step the current form runs at")
+      ->capture_default_str();
+  export_command
+      ->add_option("--form", exported->form,
+                   "With --expert: the form written; 'current', the current-based form the hardware layer maps to")
+      ->check([](const std::string& form) {
+        return form == "current" ? std::string()
+                                 : "'" + form + "': NIR has no conductance synapses, so an expert is written in its "
+                                   "current-based form ('current'), the only one";
+      })
       ->capture_default_str();
   export_command->add_flag("--drop-delays", exported->drop_delays,
                            "Write per-synapse delays as none (NIR delays act per channel)");

@@ -54,6 +54,18 @@ TEST(CommandLine, AnOutThatNamesAFileIsRefusedByEveryCommand) {
   }
 }
 
+TEST(CommandLine, NirExportRefusesAFormNirCannotHoldSayingWhy) {
+  const test_support::ScratchFolder scratch("nir-form");
+  const fs::path expert = scratch.path() / "expert-0000.nsx";
+  std::ofstream(expert) << "not read: the option is refused first\n";
+  const Finished f = run_program({"nir", "export", "--expert", expert.string(), "--out",
+                                  (scratch.path() / "expert.nir").string(), "--form", "conductance"},
+                                 scratch.path() / "logs");
+  EXPECT_EQ(f.exit_code, 2) << f.err;
+  EXPECT_NE(f.err.find("--form: 'conductance': NIR has no conductance synapses"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(scratch.path() / "expert.nir"));
+}
+
 TEST(CommandLine, ToAFileProgressIsOneLinePerStageAndASummary) {
   const test_support::ScratchFolder scratch("progress-lines");
   CorridorConfig config{.protocol = "progress-lines", .test_end = 8, .excitatory = 20, .epochs = 1, .assignment_epochs = 1};
