@@ -34,7 +34,7 @@ std::string form_dependencies(hw::Backend backend, const hw::ResourceProfile& pr
 }  // namespace
 
 hw::NamedExpert hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
-  return {fmt::format("expert-{:04d}", model.block), ensemble::answering_spec(config, model)};
+  return {ensemble::expert_name(model.block), ensemble::answering_spec(config, model)};
 }
 
 std::vector<ensemble::ExpertModel> load_expert_folder(const fs::path& folder, const ensemble::ExpertConfig& config) {

@@ -138,6 +138,8 @@ std::uint64_t from_hex(const std::string& text, const std::filesystem::path& fil
 
 }  // namespace
 
+std::string expert_name(std::size_t block) { return fmt::format("expert-{:04d}", block); }
+
 void save_expert(const std::filesystem::path& file, const ExpertModel& model) {
   const auto n_in = static_cast<std::size_t>(model.weights.rows()), n_e = static_cast<std::size_t>(model.weights.cols());
   if (static_cast<std::size_t>(model.delays_ms.size()) != n_in * n_e || model.theta_mv.size() != n_e ||

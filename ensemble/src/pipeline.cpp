@@ -302,7 +302,7 @@ void VprPipeline::load_data() {
 }
 
 fs::path VprPipeline::expert_file(const Block& b) const {
-  return experts_ / fmt::format("expert-{:04d}.nsx", b.index);
+  return experts_ / (expert_name(b.index) + ".nsx");
 }
 fs::path VprPipeline::counts_file(const Block& b, const char* pass) const {
   // With a theta grid the passes of every uniform theta tried by the calibrate stage are kept apart.

@@ -8,6 +8,7 @@
 #include "interruptible.hpp"
 #include "json.hpp"
 #include "neuroshard/ensemble/expert.hpp"
+#include "neuroshard/ensemble/model_file.hpp"
 #include "neuroshard/ensemble/responses.hpp"
 #include "neuroshard/hw/compile.hpp"
 #include "neuroshard/hw/resource_profile.hpp"
@@ -27,7 +28,7 @@ hw::ResourceProfile resolve_profile(const std::string& name_or_file) {
 // A trained expert as the hardware layer receives it: as it answers queries (the configuration's
 // test-time variant applied), with the configuration's neurons and connections.
 hw::NamedExpert hardware_expert(const ensemble::ExpertConfig& config, const ensemble::ExpertModel& model) {
-  return {fmt::format("expert-{:04d}", model.block), ensemble::answering_spec(config, model)};
+  return {ensemble::expert_name(model.block), ensemble::answering_spec(config, model)};
 }
 
 hw::CompileOptions compile_options(int weight_bits, const std::string& thresholds, const std::string& placement) {

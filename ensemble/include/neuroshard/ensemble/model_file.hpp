@@ -23,6 +23,10 @@ class ModelFileError : public DataError {
 
 inline constexpr std::uint32_t kModelFormatVersion = 1;
 
+// An expert's name, "expert-NNNN" by its block: its file's stem (expert-NNNN.nsx) and its name in
+// hardware reports and exported files.
+std::string expert_name(std::size_t block);
+
 void save_expert(const std::filesystem::path& file, const ExpertModel& model);
 // Loads and checks that the expert was made with `config_hash` (pass 0 to skip that check).
 ExpertModel load_expert(const std::filesystem::path& file, std::uint64_t config_hash);

@@ -32,9 +32,25 @@ struct Membrane {
 Membrane initial_membrane(std::size_t parameter_size, std::size_t n);
 void collect_spikes(const Membrane& s, const Firing& f, std::vector<Index>& spikes);
 void reset_spiked(Membrane& s, const Firing& f, std::span<const Index> spiked);
+
+// The phase functions the membrane models share: they differ in their integration alone.
+struct MembraneModel {
+  static float* port(Membrane& s, std::size_t) { return s.input.data(); }
+  static double read(const Membrane& s, std::size_t, Index i) { return s.v[i]; }
+};
+struct SpikingMembraneModel : MembraneModel {
+  template <class State, class Constants>
+  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
+    collect_spikes(s, c.firing, spikes);
+  }
+  template <class State, class Constants>
+  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
+    reset_spiked(s, c.firing, spiked);
+  }
+};
 }  // namespace nir_detail
 
-struct NirLif {
+struct NirLif : nir_detail::SpikingMembraneModel {
   static constexpr std::string_view name = "nir_lif";
   static constexpr std::array<std::string_view, 1> ports{"u"};
   static constexpr std::array<std::string_view, 1> variables{"v"};
@@ -51,17 +67,9 @@ struct NirLif {
   static Constants derive(const Parameters& p, double dt_ms);
   static State initial_state(const Parameters& p, std::size_t n) { return nir_detail::initial_membrane(p.r.size(), n); }
   static void integrate(State& s, const Constants& c, const StepContext& ctx);
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    nir_detail::collect_spikes(s, c.firing, spikes);
-  }
-  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    nir_detail::reset_spiked(s, c.firing, spiked);
-  }
-  static float* port(State& s, std::size_t) { return s.input.data(); }
-  static double read(const State& s, std::size_t, Index i) { return s.v[i]; }
 };
 
-struct NirIf {
+struct NirIf : nir_detail::SpikingMembraneModel {
   static constexpr std::string_view name = "nir_if";
   static constexpr std::array<std::string_view, 1> ports{"u"};
   static constexpr std::array<std::string_view, 1> variables{"v"};
@@ -78,17 +86,9 @@ struct NirIf {
   static Constants derive(const Parameters& p, double dt_ms);
   static State initial_state(const Parameters& p, std::size_t n) { return nir_detail::initial_membrane(p.r.size(), n); }
   static void integrate(State& s, const Constants& c, const StepContext& ctx);
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    nir_detail::collect_spikes(s, c.firing, spikes);
-  }
-  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    nir_detail::reset_spiked(s, c.firing, spiked);
-  }
-  static float* port(State& s, std::size_t) { return s.input.data(); }
-  static double read(const State& s, std::size_t, Index i) { return s.v[i]; }
 };
 
-struct NirCubaLif {
+struct NirCubaLif : nir_detail::SpikingMembraneModel {
   static constexpr std::string_view name = "nir_cuba_lif";
   static constexpr std::array<std::string_view, 1> ports{"u"};
   static constexpr std::array<std::string_view, 2> variables{"v", "i"};
@@ -107,18 +107,11 @@ struct NirCubaLif {
   static Constants derive(const Parameters& p, double dt_ms);
   static State initial_state(const Parameters& p, std::size_t n);
   static void integrate(State& s, const Constants& c, const StepContext& ctx);
-  static void threshold(State& s, const Constants& c, const StepContext&, std::vector<Index>& spikes) {
-    nir_detail::collect_spikes(s, c.firing, spikes);
-  }
-  static void reset(State& s, const Constants& c, const StepContext&, std::span<const Index> spiked) {
-    nir_detail::reset_spiked(s, c.firing, spiked);
-  }
-  static float* port(State& s, std::size_t) { return s.input.data(); }
   static double read(const State& s, std::size_t variable, Index i) { return variable == 0 ? s.v[i] : s.i[i]; }
 };
 
 // Non-spiking: its output is v after the step, which only an Output can take (docs/nir.md).
-struct NirLi {
+struct NirLi : nir_detail::MembraneModel {
   static constexpr std::string_view name = "nir_li";
   static constexpr std::array<std::string_view, 1> ports{"u"};
   static constexpr std::array<std::string_view, 1> variables{"v"};
@@ -136,8 +129,6 @@ struct NirLi {
   static void integrate(State& s, const Constants& c, const StepContext& ctx);
   static void threshold(State&, const Constants&, const StepContext&, std::vector<Index>&) {}
   static void reset(State&, const Constants&, const StepContext&, std::span<const Index>) {}
-  static float* port(State& s, std::size_t) { return s.input.data(); }
-  static double read(const State& s, std::size_t, Index i) { return s.v[i]; }
 };
 
 // An Output node: "u" is the input of the step (the sum of everything projected into it).
